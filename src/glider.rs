@@ -21,6 +21,9 @@ pub struct Glider {
     pub crr1_s_per_m: f64,
     /// C_D·A_F = C/(½ρ) (Eq 3-16), m².
     pub cda_m2: f64,
+    /// Constant headwind of the trip, m/s: zero in the thesis' model; the
+    /// diagnosis' `headwind` candidate effect sets it.
+    pub headwind_mps: f64,
 }
 
 /// The forces on one segment, N (positive opposes motion, except inertia
@@ -69,6 +72,7 @@ impl Glider {
             crr0: a_n / (etw_kg * g),
             crr1_s_per_m: b / (etw_kg * g),
             cda_m2: if rho > 0.0 { c / (0.5 * rho) } else { 0.0 },
+            headwind_mps: 0.0,
         })
     }
 

@@ -9,6 +9,7 @@
 pub mod api;
 pub mod balance;
 pub mod components;
+pub mod diagnosis;
 pub mod error;
 pub mod fuel;
 pub mod glider;
@@ -19,6 +20,7 @@ pub mod profile;
 pub mod rank;
 pub mod route;
 pub mod sim;
+pub mod synth;
 pub mod units;
 pub mod vehicle;
 #[cfg(target_arch = "wasm32")]

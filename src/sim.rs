@@ -347,7 +347,7 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
                 continue; // two stopped nodes at one place: nothing to drive
             }
             let s = segment(n, b);
-            let forces = v.glider.forces(s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct, 0.0);
+            let forces = v.glider.forces(s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct, v.glider.headwind_mps);
             let v_mean = 0.5 * (s.va_mps + s.vb_mps);
             let p_tr = forces.tractive_n() * v_mean;
             let d = Demand {

@@ -3,6 +3,8 @@
 
 use std::process::ExitCode;
 
+use ecoroute::diagnosis::{self, table, Adjusted};
+use ecoroute::io::measured::{self, MeasuredTrip};
 use ecoroute::io::route_csv;
 use ecoroute::rank::{rank, Objective};
 use ecoroute::sim::{simulate, SimOptions, SimResult};
@@ -32,6 +34,16 @@ USAGE:
   ROUTE/FILE is a route CSV: nodes (distance_m,speed_mps,grade_pct,idle_s) or
   a drive cycle (time_s,speed_mps[,grade_pct]); or a GPX track; or a route
   JSON file (format ecoroute-route, as the page exports it).
+  ecoroute diagnose --vehicle ID|FILE --measured FILE [--calibrate FILE]
+                    [--validate FILE] [--set KEY=VALUE]... [--json]
+
+  diagnose compares a measured trip (CSV: time_s, speed, optional grade or
+  elevation, and battery power/voltage+current or fuel rate) with the model
+  driving the same trace, and finds which unmodelled effect explains the gap;
+  --calibrate first fits the vehicle on another trip of the same car,
+  --validate carries the fitted effect to a second trip. FILE may also be a
+  component measurement: CSV `route,quantity,measured` (kWh per Appendix A row,
+  routes as files relative to it).
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -79,6 +91,9 @@ struct Args {
     weight: Option<f64>,
     objective: Objective,
     sets: Vec<String>,
+    measured: Option<String>,
+    validate: Option<String>,
+    calibrate: Option<String>,
 }
 
 fn number(flag: &str, v: std::ffi::OsString) -> Result<f64, Failure> {
@@ -107,6 +122,9 @@ fn run() -> Result<(), Failure> {
             Long("weight") => a.weight = Some(number("--weight", p.value()?)?),
             Long("objective") => a.objective = Objective::parse(&p.value()?.to_string_lossy())?,
             Long("set") => a.sets.push(p.value()?.to_string_lossy().to_string()),
+            Long("measured") => a.measured = Some(p.value()?.to_string_lossy().to_string()),
+            Long("validate") => a.validate = Some(p.value()?.to_string_lossy().to_string()),
+            Long("calibrate") => a.calibrate = Some(p.value()?.to_string_lossy().to_string()),
             Long("charge-balance") => a.charge_balance = true,
             Long("json") => a.json = true,
             Long("trace") => a.trace = true,
@@ -122,6 +140,7 @@ fn run() -> Result<(), Failure> {
         "presets" => cmd_presets(&a),
         "simulate" => cmd_simulate(&a),
         "rank" => cmd_rank(&a),
+        "diagnose" => cmd_diagnose(&a),
         other => Err(Failure::Usage(format!("unknown command `{other}`"))),
     }
 }
@@ -278,4 +297,96 @@ fn cmd_rank(a: &Args) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// A measured file as text: UTF-8, or Latin-1 (as the TU Munich logs are).
+fn read_measured(path: &str) -> Result<MeasuredTrip, Failure> {
+    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read file: {e}")))?;
+    if bytes.len() > measured::MAX_FILE_BYTES {
+        return Err(Error::input(path, format!("file is {} bytes; the limit is {}", bytes.len(), measured::MAX_FILE_BYTES)).into());
+    }
+    let (text, _) = measured::text_from_bytes(&bytes);
+    Ok(measured::parse(path, &text)?)
+}
+
+fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
+    let v = vehicle(a)?;
+    let path = a.measured.as_deref().ok_or_else(|| Failure::Usage("diagnose needs --measured FILE".into()))?;
+    let mut adj = Adjusted::new(&v);
+    let mut calibration = None;
+    if let Some(c) = &a.calibrate {
+        let (cal_adj, cal) = diagnosis::calibrate(&v, &read_measured(c)?)?;
+        adj = cal_adj;
+        calibration = Some(cal);
+    }
+    let text = {
+        let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read file: {e}")))?;
+        measured::text_from_bytes(&bytes).0
+    };
+    if table::looks_like_table(&text) {
+        let dir = std::path::Path::new(path).parent().map(|d| d.to_path_buf()).unwrap_or_default();
+        let mut resolve = |name: &str| -> ecoroute::Result<Route> {
+            let p = dir.join(name);
+            let p = p.to_string_lossy().to_string();
+            let t = std::fs::read_to_string(&p).map_err(|e| Error::input(&p, format!("cannot read file: {e}")))?;
+            Ok(ecoroute::api::parse_route_file(&p, &t)?.route)
+        };
+        let (routes, rows) = table::parse_table(path, &text, &mut resolve)?;
+        let data = table::TableData::new(path, &adj.vehicle, routes, rows)?;
+        let d = table::diagnose_table(path, &adj, &data);
+        if a.json {
+            say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
+        } else {
+            say!("{} on {}: {} values, {} folds", v.name, path, d.rows.len(), d.n_folds);
+            say!("  {:<10} {:<20} {:>10} {:>10} {:>8} {:>10} {:>8}", "route", "quantity", "measured", "model", "gap %", "corrected", "gap %");
+            for r in &d.rows {
+                say!("  {:<10} {:<20} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route, r.quantity, r.measured_kwh, r.simulated_kwh, r.gap_pct, r.corrected_kwh, r.gap_after_pct);
+            }
+            print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
+        }
+        return Ok(());
+    }
+    let trip = measured::parse(path, &text)?;
+    let other = a.validate.as_deref().map(read_measured).transpose()?;
+    let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
+    d.calibration = calibration;
+    if a.json {
+        say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
+        return Ok(());
+    }
+    say!("{} on {} ({:.1} km, {:.0} min), {}", v.name, d.trip, d.distance_m / 1000.0, d.duration_s / 60.0, d.channel.name());
+    if let Some(c) = &d.calibration {
+        let list: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3} {}", p.name, p.magnitude, p.unit)).collect();
+        say!("  calibrated on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, if list.is_empty() { "no change".to_string() } else { list.join(", ") }, c.gap_before_pct, c.gap_after_pct);
+    }
+    say!("  measured {:.0} kJ, model {:.0} kJ: gap {:+.1} % (measured − model)/measured", d.measured_kj, d.simulated_kj, d.gap_before_pct);
+    say!("\n  where the gap is (share of it, %):");
+    let mut last = String::new();
+    for s in &d.where_ {
+        if s.group != last {
+            say!("   {}:", s.group);
+            last = s.group.clone();
+        }
+        say!("     {:<24} {:>7.0} s  measured {:>9.1} kJ  model {:>9.1} kJ  share {:>+7.1} %", s.regime, s.time_s, s.measured_kj, s.simulated_kj, s.gap_share_pct);
+    }
+    print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
+    say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", d.gap_before_pct, d.gap_after_pct);
+    if let Some(val) = &d.validation {
+        say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, val.gap_before_pct, val.gap_after_pct);
+    }
+    for n in &d.notes {
+        say!("  note: {n}");
+    }
+    Ok(())
+}
+
+fn print_verdict(verdict: &str, reason: &str, effects: &[diagnosis::EffectReport]) {
+    say!("\n  candidates (best first):");
+    say!("   {:<38} {:>12} {:>20} {:>10} {:>12}", "effect", "magnitude", "unit", "held-out", "gap after %");
+    for e in effects.iter().take(8) {
+        let mag: Vec<String> = e.params.iter().map(|p| format!("{:.3}±{:.3}", p.magnitude, p.uncertainty)).collect();
+        let flag = if e.at_bound { " (at bound)" } else { "" };
+        say!("   {:<38} {:>12} {:>20} {:>9.0}% {:>+12.1}", format!("{}{flag}", e.name), mag.join(" "), e.unit, e.fit_improvement_pct, e.heldout_gap_after_pct);
+    }
+    say!("\n  verdict: {verdict}: {reason}");
 }

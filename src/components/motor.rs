@@ -55,6 +55,9 @@ pub struct Motor {
     pub peak_power_w: f64,
     pub max_speed_rad_s: f64,
     pub coefficients: MotorCoefficients,
+    /// Factor on the whole loss (1 in the thesis' model); the diagnosis'
+    /// `motor_efficiency` candidate effect varies it.
+    pub loss_scale: f64,
     // Precomputed Eq 3-38 factors: loss = kc'·T² + ki'·ω + kw'·ω³ + C'.
     kc_eff: f64,
     ki_eff: f64,
@@ -106,6 +109,7 @@ impl Motor {
             peak_power_w,
             max_speed_rad_s,
             coefficients: c,
+            loss_scale: 1.0,
             kc_eff: kc,
             ki_eff: ki,
             kw_eff: kw,
@@ -118,7 +122,7 @@ impl Motor {
     #[inline]
     pub fn loss_w(&self, torque_nm: f64, speed_rad_s: f64) -> f64 {
         let w = speed_rad_s.abs();
-        self.kc_eff * torque_nm * torque_nm + self.ki_eff * w + self.kw_eff * w * w * w + self.c_eff_w
+        self.loss_scale * (self.kc_eff * torque_nm * torque_nm + self.ki_eff * w + self.kw_eff * w * w * w + self.c_eff_w)
     }
 
     /// Largest torque available at `w` (constant torque to base speed, then

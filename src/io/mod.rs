@@ -2,6 +2,7 @@
 //! so the same code runs natively, in tests and in the browser.
 
 pub mod gpx;
+pub mod measured;
 pub mod route_csv;
 pub mod route_json;
 

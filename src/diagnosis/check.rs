@@ -1,0 +1,226 @@
+//! The withheld-effect check: synthetic "measured" trips from an independent
+//! forward-facing simulation (`crate::synth`), each with one effect injected
+//! at a realistic magnitude (or none), diagnosed without being told which.
+//! The confusion matrix, magnitude errors and held-out gaps are what show
+//! the diagnosis works.
+//!
+//! Procedure per car, as a user would do it: calibrate the model once on a
+//! trip of the car without any effect (US06, a cycle not among the test
+//! routes), then diagnose every test trip with the calibrated vehicle.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::{calibrate, diagnose, Adjusted};
+use crate::error::Result;
+use crate::io::{measured, route_csv};
+use crate::route::Route;
+use crate::synth::{self, Injection, Noise, SynthCar, Target};
+use crate::vehicle::Vehicle;
+
+const UDDS: &str = include_str!("../../routes/cycles/udds.csv");
+const HWFET: &str = include_str!("../../routes/cycles/hwfet.csv");
+const US06: &str = include_str!("../../routes/cycles/us06.csv");
+const TOWN1: &str = include_str!("../../routes/thesis/town1.csv");
+const BYPASS1: &str = include_str!("../../routes/thesis/bypass1.csv");
+
+/// Rolling hills for the hilly variants: ±15 m over 2 km (grades up to ±4.7 %).
+pub const HILL_AMPLITUDE_M: f64 = 15.0;
+pub const HILL_WAVELENGTH_M: f64 = 2000.0;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResult {
+    pub vehicle: String,
+    pub route: String,
+    pub injected: String,
+    pub truth_magnitude: Option<f64>,
+    pub identified: String,
+    pub verdict_effects: Vec<String>,
+    /// The identified effect's fitted magnitude (when it is the injected one).
+    pub fitted_magnitude: Option<f64>,
+    pub magnitude_error_pct: Option<f64>,
+    pub gap_before_pct: f64,
+    pub gap_after_pct: f64,
+    pub seed: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckReport {
+    pub noise_level: f64,
+    pub calibrations: Vec<super::Calibration>,
+    pub cases: Vec<CaseResult>,
+    /// injected → identified → count.
+    pub confusion: BTreeMap<String, BTreeMap<String, usize>>,
+    /// Share of trips with an effect whose effect was identified, %.
+    pub identification_pct: f64,
+    /// Share of no-effect trips diagnosed `none`, %.
+    pub none_pct: f64,
+    pub median_magnitude_error_pct: f64,
+    /// Median over trips with an effect of |gap after| / |gap before| (held out).
+    pub median_gap_ratio: f64,
+    pub median_gap_before_pct: f64,
+    pub median_gap_after_pct: f64,
+}
+
+fn route(name: &str, text: &str) -> Route {
+    route_csv::parse(name, text).expect("bundled routes parse")
+}
+
+/// The test routes: three cycles, two thesis routes, two hilly variants.
+pub fn targets(quick: bool) -> Vec<Target> {
+    let udds = Target::from_route(&route("udds", UDDS));
+    let hwfet = Target::from_route(&route("hwfet", HWFET));
+    let mut t = vec![udds.clone(), hwfet.clone()];
+    if !quick {
+        t.push(Target::from_route(&route("town1", TOWN1)));
+        t.push(Target::from_route(&route("bypass1", BYPASS1)));
+    }
+    t.push(udds.hilly(HILL_AMPLITUDE_M, HILL_WAVELENGTH_M));
+    if !quick {
+        t.push(hwfet.hilly(HILL_AMPLITUDE_M, HILL_WAVELENGTH_M));
+    }
+    t
+}
+
+/// Injections at realistic magnitudes (the ranges of the issue: heater
+/// 1.5–4 kW, 100–400 kg, headwind 3–8 m/s, regen fraction 0.3–0.6, tyres
+/// +20–40 %, cold start), and no effect twice.
+pub fn injections(bev: bool, quick: bool) -> Vec<Injection> {
+    let mut v = vec![Injection::None, Injection::None];
+    let pick = |xs: [f64; 3]| -> Vec<f64> { if quick { vec![xs[1]] } else { xs.to_vec() } };
+    for w in pick([1500.0, 2500.0, 4000.0]) {
+        v.push(Injection::AccessoryPower { watts: w });
+    }
+    for kg in pick([100.0, 250.0, 400.0]) {
+        v.push(Injection::Mass { kg });
+    }
+    for mps in pick([3.0, 5.0, 8.0]) {
+        v.push(Injection::Headwind { mps });
+    }
+    for f in pick([1.2, 1.3, 1.4]) {
+        v.push(Injection::RollingResistance { factor: f });
+    }
+    if bev {
+        for f in pick([0.3, 0.45, 0.6]) {
+            v.push(Injection::RegenFraction { fraction: f });
+        }
+    } else {
+        for c in pick([20.0, 5.0, -7.0]) {
+            v.push(Injection::ColdStart { ambient_c: c });
+        }
+    }
+    v
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    if xs.is_empty() {
+        return f64::NAN;
+    }
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+fn trip_of(t: &synth::SynthTrip) -> Result<measured::MeasuredTrip> {
+    measured::parse(&t.name, &t.csv)
+}
+
+/// Runs the check for the given presets (ids) at a noise level.
+pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckReport> {
+    let noise = Noise { level: noise_level };
+    let mut cases = Vec::new();
+    let mut calibrations = Vec::new();
+    for (vi, id) in vehicle_ids.iter().enumerate() {
+        let spec = crate::presets::preset(id)?;
+        let v = Vehicle::from_spec(&spec)?;
+        let car = SynthCar::from_spec(&spec)?;
+        let bev = v.engine.is_none();
+        let cal_trip = synth::generate(&car, &Target::from_route(&route("us06", US06)), Injection::None, noise, 1000 + vi as u64);
+        let (adj, cal) = calibrate(&v, &trip_of(&cal_trip)?)?;
+        calibrations.push(cal);
+        let mut seed = 1 + 10_000 * vi as u64;
+        for target in targets(quick) {
+            for inj in injections(bev, quick) {
+                seed += 1;
+                let st = synth::generate(&car, &target, inj, noise, seed);
+                cases.push(one(&adj, id, &target.name, &st, seed)?);
+            }
+        }
+    }
+    Ok(summarise(noise_level, calibrations, cases))
+}
+
+fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, seed: u64) -> Result<CaseResult> {
+    let d = diagnose(adj, &trip_of(st)?, None)?;
+    let injected = st.injection.name().to_string();
+    let chosen = d.effects.iter().find(|e| {
+        let names: Vec<&str> = e.params.iter().map(|p| p.name.as_str()).collect();
+        names.len() == d.verdict_effects.len() && d.verdict_effects.iter().all(|v| names.contains(&v.as_str()))
+    });
+    let fitted_magnitude = if d.verdict == injected {
+        chosen.and_then(|e| e.params.iter().find(|p| p.name == injected)).map(|p| p.magnitude)
+    } else {
+        None
+    };
+    let magnitude_error_pct = match (fitted_magnitude, st.truth_magnitude) {
+        (Some(f), Some(t)) if t != 0.0 => Some(100.0 * (f - t).abs() / t.abs()),
+        _ => None,
+    };
+    Ok(CaseResult {
+        vehicle: id.to_string(),
+        route: route.to_string(),
+        injected,
+        truth_magnitude: st.truth_magnitude,
+        identified: d.verdict.clone(),
+        verdict_effects: d.verdict_effects.clone(),
+        fitted_magnitude,
+        magnitude_error_pct,
+        gap_before_pct: d.gap_before_pct,
+        gap_after_pct: d.gap_after_pct,
+        seed,
+    })
+}
+
+fn summarise(noise_level: f64, calibrations: Vec<super::Calibration>, cases: Vec<CaseResult>) -> CheckReport {
+    let mut confusion: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
+    for c in &cases {
+        *confusion.entry(c.injected.clone()).or_default().entry(c.identified.clone()).or_default() += 1;
+    }
+    let with: Vec<&CaseResult> = cases.iter().filter(|c| c.injected != "none").collect();
+    let without: Vec<&CaseResult> = cases.iter().filter(|c| c.injected == "none").collect();
+    let pct = |n: usize, d: usize| if d > 0 { 100.0 * n as f64 / d as f64 } else { f64::NAN };
+    CheckReport {
+        noise_level,
+        identification_pct: pct(with.iter().filter(|c| c.identified == c.injected).count(), with.len()),
+        none_pct: pct(without.iter().filter(|c| c.identified == "none").count(), without.len()),
+        median_magnitude_error_pct: median(with.iter().filter_map(|c| c.magnitude_error_pct).collect()),
+        median_gap_ratio: median(with.iter().filter(|c| c.gap_before_pct.abs() > 0.0).map(|c| c.gap_after_pct.abs() / c.gap_before_pct.abs()).collect()),
+        median_gap_before_pct: median(with.iter().map(|c| c.gap_before_pct.abs()).collect()),
+        median_gap_after_pct: median(with.iter().map(|c| c.gap_after_pct.abs()).collect()),
+        calibrations,
+        cases,
+        confusion,
+    }
+}
+
+impl CheckReport {
+    /// The confusion matrix as a Markdown table (rows injected, columns identified).
+    pub fn confusion_markdown(&self) -> String {
+        let mut cols: Vec<String> = self.confusion.values().flat_map(|m| m.keys().cloned()).collect();
+        cols.sort();
+        cols.dedup();
+        let mut s = format!("| injected \\ identified | {} | n | correct |\n|---|{}---|---|\n", cols.join(" | "), "---|".repeat(cols.len()));
+        for (inj, row) in &self.confusion {
+            let n: usize = row.values().sum();
+            let ok = row.get(inj).copied().unwrap_or(0);
+            let cells: Vec<String> = cols.iter().map(|c| row.get(c).map_or(String::new(), |k| k.to_string())).collect();
+            s += &format!("| {inj} | {} | {n} | {:.0} % |\n", cells.join(" | "), 100.0 * ok as f64 / n.max(1) as f64);
+        }
+        s
+    }
+}

@@ -1,0 +1,212 @@
+//! The candidate effects: unmodelled physics the thesis' model leaves out
+//! (Chapter 6 names cold starts, fuel cut-off, driveline losses the data did
+//! not contain, a motor better than the standard coefficients; 4.4 the test
+//! mass and accessory load). Each is one bounded parameter with a neutral
+//! value that leaves the model exactly as the thesis has it.
+//!
+//! Most act inside the model (on the `Vehicle` before simulating), so their
+//! signature on the simulated state is the model's own: accessory power at
+//! the battery or engine, mass in inertia, grade and rolling (Eq 3-10, 3-12,
+//! 3-17), aero drag and headwind in Eq 3-18, the regen fraction in Eq 3-27,
+//! the motor loss of Eq 3-38, the battery resistance of Eq 3-44. Cold start
+//! and fuel cut-off act on the simulated fuel series afterwards, because the
+//! thesis' engine has no thermal state and no cut-off logic to extend.
+
+use serde::Serialize;
+
+use crate::vehicle::{PowertrainKind, Vehicle};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EffectKind {
+    AccessoryPower,
+    Mass,
+    AeroDrag,
+    Headwind,
+    RollingResistance,
+    RegenFraction,
+    MotorEfficiency,
+    DrivelineLoss,
+    BatteryResistance,
+    ColdStart,
+    FuelCutoff,
+}
+
+/// Time constant of the cold-start fuel penalty, s: an engine's coolant
+/// warms up in 5–10 minutes (the FTP's cold bag 1 lasts 505 s), so the extra
+/// fuel decays as exp(−t/τ) with τ = 200 s (about 95 % of it in the first
+/// 10 minutes). Only the total extra energy is fitted.
+pub const COLD_START_TAU_S: f64 = 200.0;
+
+impl EffectKind {
+    pub const ALL: [EffectKind; 11] = [
+        EffectKind::AccessoryPower,
+        EffectKind::Mass,
+        EffectKind::AeroDrag,
+        EffectKind::Headwind,
+        EffectKind::RollingResistance,
+        EffectKind::RegenFraction,
+        EffectKind::MotorEfficiency,
+        EffectKind::DrivelineLoss,
+        EffectKind::BatteryResistance,
+        EffectKind::ColdStart,
+        EffectKind::FuelCutoff,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            EffectKind::AccessoryPower => "accessory_power",
+            EffectKind::Mass => "mass",
+            EffectKind::AeroDrag => "aero_drag",
+            EffectKind::Headwind => "headwind",
+            EffectKind::RollingResistance => "rolling_resistance",
+            EffectKind::RegenFraction => "regen_fraction",
+            EffectKind::MotorEfficiency => "motor_efficiency",
+            EffectKind::DrivelineLoss => "driveline_loss",
+            EffectKind::BatteryResistance => "battery_resistance",
+            EffectKind::ColdStart => "cold_start",
+            EffectKind::FuelCutoff => "fuel_cutoff",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<EffectKind> {
+        EffectKind::ALL.into_iter().find(|e| e.name() == name)
+    }
+
+    /// Unit of the magnitude as reported.
+    pub fn unit(self) -> &'static str {
+        match self {
+            EffectKind::AccessoryPower => "W added",
+            EffectKind::Mass => "kg added",
+            EffectKind::AeroDrag => "× C_D·A",
+            EffectKind::Headwind => "m/s",
+            EffectKind::RollingResistance => "× c_rr",
+            EffectKind::RegenFraction => "fraction captured",
+            EffectKind::MotorEfficiency => "× motor loss",
+            EffectKind::DrivelineLoss => "× driveline loss",
+            EffectKind::BatteryResistance => "× R_int",
+            EffectKind::ColdStart => "kJ extra fuel",
+            EffectKind::FuelCutoff => "fraction of deceleration fuel cut",
+        }
+    }
+
+    /// What it stands for, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            EffectKind::AccessoryPower => "constant extra accessory load (HVAC, heater, A/C)",
+            EffectKind::Mass => "extra mass (payload, passengers, test mass)",
+            EffectKind::AeroDrag => "aerodynamic drag different from the coast-down C",
+            EffectKind::Headwind => "constant headwind (air speed = v + w)",
+            EffectKind::RollingResistance => "rolling resistance different from the coast-down A, B (tyres, road, cold)",
+            EffectKind::RegenFraction => "share of braking the motor recovers (Eq 3-27)",
+            EffectKind::MotorEfficiency => "motor/inverter losses different from the Eq 3-38 coefficients",
+            EffectKind::DrivelineLoss => "driveline and transmission torque losses different from the thesis' rule",
+            EffectKind::BatteryResistance => "battery internal resistance different from Eq 3-46 (cold or aged battery)",
+            EffectKind::ColdStart => "warm-up fuel of an engine started cold",
+            EffectKind::FuelCutoff => "deceleration fuel cut-off the thesis' engine does not do (3.3.7.4)",
+        }
+    }
+
+    /// Does the effect exist on this powertrain?
+    pub fn applies(self, v: &Vehicle) -> bool {
+        let has_engine = v.engine.is_some();
+        match self {
+            EffectKind::RegenFraction => v.regen.is_some() && v.motor.is_some(),
+            EffectKind::MotorEfficiency => v.motor.is_some(),
+            EffectKind::BatteryResistance => v.battery.as_ref().is_some_and(|b| b.r_int_ohm > 0.0),
+            EffectKind::ColdStart | EffectKind::FuelCutoff => has_engine,
+            _ => true,
+        }
+    }
+
+    /// The value that leaves the model as the thesis has it.
+    pub fn neutral(self, v: &Vehicle) -> f64 {
+        match self {
+            EffectKind::AccessoryPower | EffectKind::Mass | EffectKind::Headwind | EffectKind::ColdStart | EffectKind::FuelCutoff => 0.0,
+            EffectKind::RegenFraction => v.regen.as_ref().map_or(0.0, |r| r.fraction),
+            _ => 1.0,
+        }
+    }
+
+    /// Physical bounds of the magnitude. `fuel_kj` is the trip's simulated
+    /// fuel energy (the cold-start penalty is at most half of it).
+    pub fn bounds(self, v: &Vehicle, fuel_kj: f64) -> (f64, f64) {
+        match self {
+            // No more than removing the model's own accessory load; 8 kW is
+            // beyond any cabin heater plus A/C.
+            EffectKind::AccessoryPower => (-v.accessory_w, 8000.0),
+            // From −30 % of the model mass to +60 % (a full load).
+            EffectKind::Mass => (-0.3 * v.glider.mass_kg, 0.6 * v.glider.mass_kg),
+            EffectKind::AeroDrag => (0.5, 2.0),
+            // Beaufort 7 either way.
+            EffectKind::Headwind => (-15.0, 15.0),
+            EffectKind::RollingResistance => (0.5, 2.5),
+            EffectKind::RegenFraction => (0.0, 1.0),
+            EffectKind::MotorEfficiency => (0.1, 3.0),
+            EffectKind::DrivelineLoss => (0.0, 5.0),
+            EffectKind::BatteryResistance => (0.3, 6.0),
+            EffectKind::ColdStart => (0.0, 0.5 * fuel_kj.max(0.0)),
+            EffectKind::FuelCutoff => (0.0, 1.0),
+        }
+    }
+
+    /// Acts after the simulation, on the fuel series?
+    pub fn is_post(self) -> bool {
+        matches!(self, EffectKind::ColdStart | EffectKind::FuelCutoff)
+    }
+
+    /// Applies an in-model effect at magnitude `x` to `v` (post effects are
+    /// applied to the series by the caller).
+    pub fn apply(self, v: &mut Vehicle, x: f64) {
+        match self {
+            EffectKind::AccessoryPower => v.accessory_w = (v.accessory_w + x).max(0.0),
+            EffectKind::Mass => {
+                let g = &mut v.glider;
+                let k = g.inertial_mass_kg / g.mass_kg;
+                let rolling_extra = g.rolling_mass_kg - g.mass_kg;
+                g.mass_kg = (g.mass_kg + x).max(1.0);
+                g.inertial_mass_kg = g.mass_kg * k;
+                g.rolling_mass_kg = (g.mass_kg + rolling_extra).max(1.0);
+            }
+            EffectKind::AeroDrag => v.glider.cda_m2 *= x,
+            EffectKind::Headwind => v.glider.headwind_mps = x,
+            EffectKind::RollingResistance => {
+                v.glider.crr0 *= x;
+                v.glider.crr1_s_per_m *= x;
+            }
+            EffectKind::RegenFraction => {
+                if let Some(r) = v.regen.as_mut() {
+                    r.fraction = x.clamp(0.0, 1.0);
+                }
+            }
+            EffectKind::MotorEfficiency => {
+                if let Some(m) = v.motor.as_mut() {
+                    m.loss_scale = x.max(0.0);
+                }
+            }
+            EffectKind::DrivelineLoss => {
+                v.driveline.torque_loss_nm *= x.max(0.0);
+                if let Some(t) = v.transmission.as_mut() {
+                    t.torque_loss_nm *= x.max(0.0);
+                }
+            }
+            EffectKind::BatteryResistance => {
+                if let Some(b) = v.battery.as_mut() {
+                    b.r_int_ohm *= x.max(0.0);
+                }
+            }
+            EffectKind::ColdStart | EffectKind::FuelCutoff => {}
+        }
+    }
+}
+
+/// The effects that can exist on `v`, in the order of [`EffectKind::ALL`].
+pub fn candidates(v: &Vehicle) -> Vec<EffectKind> {
+    EffectKind::ALL.into_iter().filter(|e| e.applies(v)).collect()
+}
+
+/// Is the conventional-only cold start meaningful here (a powertrain whose
+/// engine runs from the start)?
+pub fn engine_always_on(v: &Vehicle) -> bool {
+    v.kind == PowertrainKind::Conventional
+}

@@ -1,0 +1,545 @@
+//! Sim-to-real gap diagnosis: where a measured trip and the model disagree,
+//! which unmodelled effect explains it, and how far the gap shrinks once the
+//! effect is added — scored on data the fit never saw.
+//!
+//! 1. The model drives the measured speed and grade (`trip`); measured and
+//!    simulated energy are compared in 10 s windows.
+//! 2. The residual is split by regime, speed, acceleration, grade, PHEV mode
+//!    and distance along the trip (`where`).
+//! 3. Every candidate effect (`effects`), and pairs of the best three, are
+//!    fitted by cross-validation (`fit`): fitted on two folds of windows,
+//!    scored on the third, three times. The winner has the lowest held-out
+//!    error with a 10 % penalty per parameter; "none" when no candidate
+//!    beats the model as it is and the gap is within ±3 %, "unexplained"
+//!    when none beats it, or the best leaves more than half the gap, while
+//!    the gap is larger.
+//! 4. Optionally the fitted effect is carried to a second trip of the same
+//!    car (`validate`).
+
+pub mod check;
+pub mod effects;
+pub mod fit;
+pub mod table;
+pub mod trip;
+
+use serde::Serialize;
+
+use crate::balance::Case;
+use crate::error::Result;
+use crate::io::measured::MeasuredTrip;
+use crate::sim::Step;
+use crate::vehicle::Vehicle;
+use effects::EffectKind;
+use fit::{Candidate, Observer};
+pub use trip::{Channel, TripData};
+
+/// A gap within this (|measured − model| / measured) is within what the
+/// model and the measurement can be expected to agree to, %: the thesis'
+/// own validation counts ±3 % on a cycle's energy as agreement (4.7).
+pub const NOISE_GAP_PCT: f64 = 3.0;
+/// Pairs are tried among this many best single effects.
+pub const PAIR_POOL: usize = 3;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParamReport {
+    pub name: String,
+    pub magnitude: f64,
+    pub unit: String,
+    pub uncertainty: f64,
+    pub at_bound: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EffectReport {
+    /// Effect name, or `a+b` for a pair.
+    pub name: String,
+    /// First (or only) parameter's fitted magnitude, unit and ±1σ.
+    pub magnitude: f64,
+    pub unit: String,
+    pub uncertainty: f64,
+    pub params: Vec<ParamReport>,
+    /// Share of the gap the effect closes on held-out windows, %.
+    pub explained_pct: f64,
+    /// Gap left on held-out windows with the effect fitted on the others, %.
+    pub heldout_gap_after_pct: f64,
+    /// Reduction of the held-out squared error per window vs the model as is, %.
+    pub fit_improvement_pct: f64,
+    /// Held-out RMS error per window, kJ.
+    pub cv_rmse_kj: f64,
+    /// CV error × (1 + 0.1 × parameters), relative to the model as is (1 = no better).
+    pub score_rel: f64,
+    pub at_bound: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Share {
+    /// What the split is by: regime, speed, acceleration, grade, mode, distance.
+    pub group: String,
+    pub regime: String,
+    pub time_s: f64,
+    pub measured_kj: f64,
+    pub simulated_kj: f64,
+    /// Measured − simulated, kJ.
+    pub residual_kj: f64,
+    /// This part's share of the whole gap, % (signed; a group sums to 100).
+    pub gap_share_pct: f64,
+    /// Residual with the verdict's effect added (parameters from all data), kJ.
+    pub residual_after_kj: f64,
+}
+
+/// Per-window series for plots.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct WindowSeries {
+    pub end_time_s: Vec<f64>,
+    pub end_distance_m: Vec<f64>,
+    pub measured_kj: Vec<f64>,
+    pub simulated_kj: Vec<f64>,
+    /// With the verdict's effect (held-out predictions).
+    pub corrected_kj: Vec<f64>,
+    pub fold: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Validation {
+    pub trip: String,
+    pub measured_kj: f64,
+    pub simulated_kj: f64,
+    pub corrected_kj: f64,
+    pub gap_before_pct: f64,
+    pub gap_after_pct: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Calibration {
+    pub trip: String,
+    pub effects: Vec<ParamReport>,
+    pub gap_before_pct: f64,
+    pub gap_after_pct: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    pub trip: String,
+    pub vehicle: String,
+    pub channel: Channel,
+    pub duration_s: f64,
+    pub distance_m: f64,
+    pub mean_ambient_c: Option<f64>,
+    pub measured_kj: f64,
+    pub simulated_kj: f64,
+    /// (measured − simulated) / measured, %.
+    pub gap_before_pct: f64,
+    /// The same on held-out windows with the verdict's effect, %.
+    pub gap_after_pct: f64,
+    /// An effect name, `none` or `unexplained`.
+    pub verdict: String,
+    /// The effects of the chosen model (one, or two for a pair).
+    pub verdict_effects: Vec<String>,
+    pub verdict_reason: String,
+    #[serde(rename = "where")]
+    pub where_: Vec<Share>,
+    /// Candidates, best first.
+    pub effects: Vec<EffectReport>,
+    pub windows: WindowSeries,
+    pub n_windows: usize,
+    pub n_folds: usize,
+    pub calibration: Option<Calibration>,
+    pub validation: Option<Validation>,
+    pub notes: Vec<String>,
+}
+
+/// The outcome of fitting every candidate to one set of observations.
+pub struct Selection {
+    pub baseline: Candidate,
+    /// Best first (eligible ones before those at a bound).
+    pub ranked: Vec<Candidate>,
+    /// Index into `ranked` of the chosen model, if any.
+    pub chosen: Option<usize>,
+    pub verdict: String,
+    pub reason: String,
+    pub gap_before_pct: f64,
+}
+
+/// Observer with fixed effects added first (a calibration).
+struct WithFixed<'a> {
+    inner: &'a dyn Observer,
+    post: Vec<(EffectKind, f64)>,
+}
+
+impl Observer for WithFixed<'_> {
+    fn measured(&self) -> &[f64] {
+        self.inner.measured()
+    }
+    fn fold(&self) -> &[usize] {
+        self.inner.fold()
+    }
+    fn n_folds(&self) -> usize {
+        self.inner.n_folds()
+    }
+    fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
+        let mut all = self.post.clone();
+        all.extend_from_slice(post);
+        self.inner.simulate(v, &all)
+    }
+}
+
+/// A vehicle with effects: in-model ones applied, post ones carried.
+#[derive(Debug, Clone)]
+pub struct Adjusted {
+    pub vehicle: Vehicle,
+    pub post: Vec<(EffectKind, f64)>,
+    pub applied: Vec<(EffectKind, f64)>,
+}
+
+impl Adjusted {
+    pub fn new(v: &Vehicle) -> Adjusted {
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new() }
+    }
+    pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
+        let mut a = self.clone();
+        for &(e, x) in effects {
+            if e.is_post() {
+                a.post.push((e, x));
+            } else {
+                e.apply(&mut a.vehicle, x);
+            }
+            a.applied.push((e, x));
+        }
+        a
+    }
+}
+
+fn gap_pct(measured: f64, simulated: f64) -> f64 {
+    if measured.abs() > 0.0 {
+        100.0 * (measured - simulated) / measured.abs()
+    } else {
+        0.0
+    }
+}
+
+/// Fits all candidates for `adj` to `obs` and chooses.
+pub fn select(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64) -> Selection {
+    select_with(obs, adj, fuel_kj, false)
+}
+
+/// Penalty per parameter when calibrating, on the held-out error: a
+/// calibration fits the car's constants, so any parameter that predicts
+/// unseen windows 2 % better is kept.
+pub const CALIBRATION_LAMBDA: f64 = 0.02;
+
+/// `calibrating`: candidates at a bound stay in the ranking by their score
+/// and in the pool for pairs (a calibration may need an effect at its limit
+/// and another on top; a diagnosis reports such a fit, it does not choose it).
+fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bool) -> Selection {
+    let wrapped = WithFixed { inner: obs, post: adj.post.clone() };
+    let obs: &dyn Observer = &wrapped;
+    let v = &adj.vehicle;
+    let base = fit::baseline(obs, v);
+    let m_sum: f64 = obs.measured().iter().sum();
+    let gap_before_pct = gap_pct(m_sum, base.full_sim.iter().sum());
+    let mut singles: Vec<Candidate> = effects::candidates(v)
+        .into_iter()
+        .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
+        .map(|e| fit::fit_single(obs, v, e, e.bounds(v, fuel_kj), e.neutral(v)))
+        .collect();
+    let lambda = if calibrating { CALIBRATION_LAMBDA } else { fit::LAMBDA_PER_PARAM };
+    for c in singles.iter_mut() {
+        c.score = c.cv_sse * (1.0 + lambda * c.params.len() as f64);
+    }
+    let key = |c: &Candidate| (c.any_at_bound() && !calibrating, c.score);
+    singles.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
+    let pool: Vec<&Candidate> = singles.iter().filter(|c| calibrating || !c.any_at_bound()).take(PAIR_POOL).collect();
+    let mut pairs = Vec::new();
+    for i in 0..pool.len() {
+        for j in i + 1..pool.len() {
+            pairs.push(fit::fit_pair(obs, v, pool[i], pool[j]));
+        }
+    }
+    for c in pairs.iter_mut() {
+        c.score = c.cv_sse * (1.0 + lambda * c.params.len() as f64);
+    }
+    let mut ranked: Vec<Candidate> = singles.into_iter().chain(pairs).collect();
+    ranked.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
+    let best = ranked.first().filter(|c| (calibrating || !c.any_at_bound()) && c.score < base.score);
+    let (chosen, verdict, reason) = match best {
+        Some(c) => {
+            let after = gap_pct(m_sum, c.heldout_sim.iter().sum());
+            if !calibrating && gap_before_pct.abs() > NOISE_GAP_PCT && after.abs() > 0.5 * gap_before_pct.abs() {
+                (None, "unexplained".to_string(), format!("the best candidate, {}, leaves {after:+.1} % of a {gap_before_pct:+.1} % gap on held-out windows", c.name()))
+            } else {
+                // A pair is named by its member that is best alone.
+                let primary = c.params.iter().map(|p| p.effect).min_by(|a, b| {
+                    let s = |e: EffectKind| ranked.iter().find(|r| r.params.len() == 1 && r.params[0].effect == e).map_or(f64::INFINITY, |r| r.score);
+                    s(*a).total_cmp(&s(*b))
+                });
+                let name = primary.map_or("unexplained", |e| e.name()).to_string();
+                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
+            }
+        }
+        None if gap_before_pct.abs() <= NOISE_GAP_PCT => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within ±{NOISE_GAP_PCT} %, and no candidate predicts held-out windows better than the model as it is")),
+        None => (None, "unexplained".to_string(), format!("the gap is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
+    };
+    Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct }
+}
+
+pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> {
+    let m = obs.measured();
+    let m_sum: f64 = m.iter().sum();
+    let n = m.len().max(1) as f64;
+    sel.ranked
+        .iter()
+        .map(|c| {
+            let after = gap_pct(m_sum, c.heldout_sim.iter().sum());
+            let params: Vec<ParamReport> = c
+                .params
+                .iter()
+                .map(|p| ParamReport { name: p.effect.name().into(), magnitude: p.value, unit: p.effect.unit().into(), uncertainty: p.uncertainty, at_bound: p.at_bound })
+                .collect();
+            EffectReport {
+                name: c.name(),
+                magnitude: params[0].magnitude,
+                unit: params[0].unit.clone(),
+                uncertainty: params[0].uncertainty,
+                explained_pct: if sel.gap_before_pct.abs() > 1e-9 { 100.0 * (sel.gap_before_pct - after) / sel.gap_before_pct } else { 0.0 },
+                heldout_gap_after_pct: after,
+                fit_improvement_pct: 100.0 * (1.0 - c.cv_sse / sel.baseline.cv_sse.max(1e-300)),
+                cv_rmse_kj: (c.cv_sse / n).sqrt() / 1000.0,
+                score_rel: c.score / sel.baseline.score.max(1e-300),
+                at_bound: c.any_at_bound(),
+                params,
+            }
+        })
+        .collect()
+}
+
+fn speed_band(v_mps: f64) -> &'static str {
+    let k = v_mps * 3.6;
+    if k < 30.0 {
+        "0–30 km/h"
+    } else if k < 60.0 {
+        "30–60 km/h"
+    } else if k < 90.0 {
+        "60–90 km/h"
+    } else {
+        "90+ km/h"
+    }
+}
+
+fn accel_band(a: f64) -> &'static str {
+    if a < -1.0 {
+        "< −1 m/s²"
+    } else if a < -0.2 {
+        "−1…−0.2 m/s²"
+    } else if a <= 0.2 {
+        "−0.2…0.2 m/s²"
+    } else if a <= 1.0 {
+        "0.2…1 m/s²"
+    } else {
+        "> 1 m/s²"
+    }
+}
+
+fn grade_band(g: f64) -> &'static str {
+    if g < -3.0 {
+        "< −3 %"
+    } else if g < -1.0 {
+        "−3…−1 %"
+    } else if g <= 1.0 {
+        "−1…1 %"
+    } else if g <= 3.0 {
+        "1…3 %"
+    } else {
+        "> 3 %"
+    }
+}
+
+/// Drive regime of a step: idle, brake, cruise (|a| < 0.2 m/s², ANL's
+/// definition as in 4.8.3) or propel.
+fn regime(s: &Step) -> &'static str {
+    match s.case {
+        Case::Idle => "idle",
+        Case::Brake => "brake",
+        Case::Propel if s.accel_mps2.abs() < 0.2 => "cruise",
+        Case::Propel => "propel",
+    }
+}
+
+/// Splits the residual by regime and along the trip.
+fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64]) -> Vec<Share> {
+    let total_d = trace.last().map_or(0.0, |s| s.distance_m).max(1e-9);
+    type Key = (&'static str, String);
+    let mut acc: Vec<(Key, [f64; 4])> = Vec::new();
+    let mut add = |k: Key, dt: f64, m: f64, s: f64, a: f64| {
+        if let Some(e) = acc.iter_mut().find(|e| e.0 == k) {
+            e.1[0] += dt;
+            e.1[1] += m;
+            e.1[2] += s;
+            e.1[3] += a;
+        } else {
+            acc.push((k, [dt, m, s, a]));
+        }
+    };
+    for (i, st) in trace.iter().enumerate() {
+        let m = trip.measured_between(st.time_s - st.dt_s, st.time_s);
+        let (s, a) = (sim[i], sim_after.get(i).copied().unwrap_or(sim[i]));
+        let v = 0.5 * (st.speed_start_mps + st.speed_end_mps);
+        add(("regime", regime(st).into()), st.dt_s, m, s, a);
+        add(("speed", speed_band(v).into()), st.dt_s, m, s, a);
+        add(("acceleration", accel_band(st.accel_mps2).into()), st.dt_s, m, s, a);
+        add(("grade", grade_band(st.grade_pct).into()), st.dt_s, m, s, a);
+        if let Some(mode) = st.mode {
+            add(("mode", mode.name().into()), st.dt_s, m, s, a);
+        }
+        let bin = ((st.distance_m / total_d * 10.0).ceil() as usize).clamp(1, 10);
+        let (a_km, b_km) = ((bin - 1) as f64 * total_d / 10_000.0, bin as f64 * total_d / 10_000.0);
+        add(("distance", format!("{bin:02}: {a_km:.1}–{b_km:.1} km")), st.dt_s, m, s, a);
+    }
+    let total_res: f64 = trace.iter().enumerate().map(|(i, st)| trip.measured_between(st.time_s - st.dt_s, st.time_s) - sim[i]).sum();
+    let order = ["regime", "speed", "acceleration", "grade", "mode", "distance"];
+    let mut out: Vec<Share> = acc
+        .into_iter()
+        .map(|((g, r), [t, m, s, a])| Share {
+            group: g.into(),
+            regime: r,
+            time_s: t,
+            measured_kj: m / 1000.0,
+            simulated_kj: s / 1000.0,
+            residual_kj: (m - s) / 1000.0,
+            gap_share_pct: if total_res.abs() > 0.0 { 100.0 * (m - s) / total_res } else { 0.0 },
+            residual_after_kj: (m - a) / 1000.0,
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        let ga = order.iter().position(|g| *g == a.group);
+        let gb = order.iter().position(|g| *g == b.group);
+        ga.cmp(&gb).then(a.regime.cmp(&b.regime))
+    });
+    out
+}
+
+fn param_reports(effects: &[(EffectKind, f64)]) -> Vec<ParamReport> {
+    effects.iter().map(|&(e, x)| ParamReport { name: e.name().into(), magnitude: x, unit: e.unit().into(), uncertainty: 0.0, at_bound: false }).collect()
+}
+
+/// Simulated fuel energy of a trip (bounds the cold-start penalty), kJ.
+fn fuel_kj(trip: &TripData, adj: &Adjusted) -> f64 {
+    if trip.channel == Channel::Battery {
+        return 0.0;
+    }
+    let (trace, _) = trip.step_energies(&adj.vehicle, &[]);
+    trace.iter().map(|s| s.fuel_w * s.dt_s).sum::<f64>() / 1000.0
+}
+
+/// The chosen model's effects (empty for none/unexplained).
+pub fn chosen_effects(sel: &Selection) -> Vec<(EffectKind, f64)> {
+    sel.chosen.map(|i| sel.ranked[i].effects()).unwrap_or_default()
+}
+
+/// Stages of a calibration: each adds the best single effect or pair on top
+/// of the previous ones while it lowers the held-out error by more than the
+/// penalty.
+pub const CALIBRATION_STAGES: usize = 3;
+
+/// Calibrates a vehicle on one trip of the car: the effects that best
+/// explain its gap are added to it, stage by stage (none if none helps).
+pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibration)> {
+    let data = TripData::new(trip, v)?;
+    let mut adj = Adjusted::new(v);
+    let m_sum: f64 = data.measured_j.iter().sum();
+    let mut gap_before = None;
+    let mut gap_after = 0.0;
+    let mut params = Vec::new();
+    for _ in 0..CALIBRATION_STAGES {
+        let sel = select_with(&data, &adj, fuel_kj(&data, &adj), true);
+        gap_before.get_or_insert(sel.gap_before_pct);
+        gap_after = sel.gap_before_pct;
+        if std::env::var("ECOROUTE_DEBUG").is_ok() {
+            for c in sel.ranked.iter().take(6) {
+                eprintln!("stage: {} {:?} score_rel {:.3}", c.name(), c.params.iter().map(|p| p.value).collect::<Vec<_>>(), c.score / sel.baseline.score);
+            }
+        }
+        let Some(i) = sel.chosen else { break };
+        let c = &sel.ranked[i];
+        gap_after = gap_pct(m_sum, c.heldout_sim.iter().sum());
+        params.extend(effect_reports(&sel, &data)[i].params.clone());
+        adj = adj.with(&c.effects());
+    }
+    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after };
+    Ok((adj, cal))
+}
+
+/// Diagnoses a measured trip for an (optionally calibrated) vehicle, and
+/// carries the chosen effect to a second trip when one is given.
+pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
+    let data = TripData::new(trip, &adj.vehicle)?;
+    let fuel = fuel_kj(&data, adj);
+    let sel = select(&data, adj, fuel);
+    let reports = effect_reports(&sel, &data);
+    let m_sum: f64 = data.measured_j.iter().sum();
+    let s_sum: f64 = sel.baseline.full_sim.iter().sum();
+    let chosen = chosen_effects(&sel);
+    let corrected = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].heldout_sim.clone());
+    let gap_after_pct = gap_pct(m_sum, corrected.iter().sum());
+    // Where: step residuals before and with the chosen effect (all-data fit).
+    let mut post = adj.post.clone();
+    let (trace, e0) = data.step_energies(&adj.vehicle, &post);
+    let after = adj.with(&chosen);
+    post = after.post.clone();
+    let (_, e1) = data.step_energies(&after.vehicle, &post);
+    let where_ = shares(&data, &trace, &e0, &e1);
+    let end_distance_m = data.edges_s[1..].iter().map(|&t| {
+        let i = trace.partition_point(|s| s.time_s < t);
+        trace.get(i.min(trace.len().saturating_sub(1))).map_or(0.0, |s| s.distance_m)
+    });
+    let windows = WindowSeries {
+        end_time_s: data.edges_s[1..].to_vec(),
+        end_distance_m: end_distance_m.collect(),
+        measured_kj: data.measured_j.iter().map(|x| x / 1000.0).collect(),
+        simulated_kj: sel.baseline.full_sim.iter().map(|x| x / 1000.0).collect(),
+        corrected_kj: corrected.iter().map(|x| x / 1000.0).collect(),
+        fold: data.fold.clone(),
+    };
+    let validation = match validate {
+        Some(other) => {
+            let d2 = TripData::new(other, &adj.vehicle)?;
+            let wrapped = WithFixed { inner: &d2, post: adj.post.clone() };
+            let m2: f64 = d2.measured_j.iter().sum();
+            let s_before: f64 = fit::evaluate(&wrapped, &adj.vehicle, &[]).iter().sum();
+            let s_after: f64 = fit::evaluate(&wrapped, &adj.vehicle, &chosen).iter().sum();
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct: gap_pct(m2, s_before), gap_after_pct: gap_pct(m2, s_after) })
+        }
+        None => None,
+    };
+    let mut notes = data.notes.clone();
+    if !adj.applied.is_empty() {
+        notes.push(format!("vehicle calibrated first with {}", adj.applied.iter().map(|(e, x)| format!("{} = {x:.3}", e.name())).collect::<Vec<_>>().join(", ")));
+    }
+    Ok(Diagnosis {
+        trip: data.name.clone(),
+        vehicle: adj.vehicle.id.clone(),
+        channel: data.channel,
+        duration_s: data.route.total_time_s(),
+        distance_m: data.route.total_distance_m(),
+        mean_ambient_c: data.mean_ambient_c,
+        measured_kj: m_sum / 1000.0,
+        simulated_kj: s_sum / 1000.0,
+        gap_before_pct: sel.gap_before_pct,
+        gap_after_pct,
+        verdict: sel.verdict.clone(),
+        verdict_effects: chosen.iter().map(|(e, _)| e.name().to_string()).collect(),
+        verdict_reason: sel.reason.clone(),
+        where_,
+        effects: reports,
+        windows,
+        n_windows: data.measured_j.len(),
+        n_folds: data.n_folds(),
+        calibration: None,
+        validation,
+        notes,
+    })
+}
+
+#[doc(hidden)]
+pub fn _param_reports(effects: &[(EffectKind, f64)]) -> Vec<ParamReport> {
+    param_reports(effects)
+}

@@ -1,0 +1,294 @@
+//! A measured trip as the diagnosis sees it: the route the model drives (the
+//! measured speed and grade, at 1 Hz), the measured energy channel, and the
+//! time windows both are compared in.
+
+use super::effects::{EffectKind, COLD_START_TAU_S};
+use super::fit::Observer;
+use crate::balance::Case;
+use crate::error::{Error, Result};
+use crate::io::measured::{FuelChannel, MeasuredTrip};
+use crate::route::Route;
+use crate::sim::{simulate, SimOptions, Step};
+use crate::vehicle::{PowertrainKind, Vehicle};
+
+/// Comparison window, s: long enough that sensor lag (≤ 1 s) and the
+/// model's 1 Hz steps do not matter, short enough that a braking event or a
+/// stop is its own window, which is what separates the effects' signatures.
+pub const WINDOW_S: f64 = 10.0;
+/// Windows are dealt to folds in blocks of this many (60 s), so a fold is
+/// spread over the whole trip and neighbouring, correlated windows mostly
+/// share a fold.
+pub const BLOCK_WINDOWS: usize = 6;
+/// Folds of the cross-validation.
+pub const N_FOLDS: usize = 3;
+/// Grade from elevation: least-squares slope over this distance, m (the TU
+/// Munich elevation steps in whole metres).
+pub const GRADE_WINDOW_M: f64 = 150.0;
+/// Speeds below this are standstill (sensor noise at rest), m/s.
+pub const STANDSTILL_MPS: f64 = 0.1;
+
+/// Which measured energy the model is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Channel {
+    /// Battery terminal energy (discharge positive): BEV, PHEV.
+    Battery,
+    /// Fuel chemical energy: conventional, PHEV.
+    Fuel,
+    /// Both summed (a PHEV with both logged).
+    FuelAndBattery,
+}
+
+impl Channel {
+    pub fn name(self) -> &'static str {
+        match self {
+            Channel::Battery => "battery terminal energy",
+            Channel::Fuel => "fuel energy",
+            Channel::FuelAndBattery => "fuel + battery terminal energy",
+        }
+    }
+}
+
+/// The measured trip prepared for the model.
+#[derive(Debug, Clone)]
+pub struct TripData {
+    pub name: String,
+    pub route: Route,
+    pub channel: Channel,
+    /// Window edges, s (the last is the end of the trip).
+    pub edges_s: Vec<f64>,
+    /// Measured energy per window, J.
+    pub measured_j: Vec<f64>,
+    pub fold: Vec<usize>,
+    /// Cumulative measured energy at the raw samples, J, and their times.
+    pub cum_t_s: Vec<f64>,
+    pub cum_j: Vec<f64>,
+    pub notes: Vec<String>,
+    pub mean_ambient_c: Option<f64>,
+}
+
+/// Power of the measured channel at every raw sample, W.
+fn measured_power(trip: &MeasuredTrip, v: &Vehicle) -> Result<(Channel, Vec<f64>, Vec<String>)> {
+    let mut notes = Vec::new();
+    let fuel_w = |f: &FuelChannel| -> Option<Vec<f64>> {
+        let fuel = v.fuel()?;
+        let p = fuel.properties();
+        let j_per_g = p.lhv_kwh_per_kg * 3.6e6 / 1000.0;
+        Some(match f {
+            FuelChannel::PowerW(w) => w.clone(),
+            FuelChannel::MassGps(g) => g.iter().map(|x| x * j_per_g).collect(),
+            FuelChannel::VolumeCcps(c) => {
+                // Density of the vehicle's fuel (Table 3-11), g per cm³.
+                let g_per_cc = p.density_kg_per_gal * 1000.0 / (crate::units::L_PER_GAL * 1000.0);
+                c.iter().map(|x| x * g_per_cc * j_per_g).collect()
+            }
+        })
+    };
+    let batt = trip.battery_power_w.clone();
+    let fuel = trip.fuel.as_ref().and_then(fuel_w);
+    let ctx = trip.name.as_str();
+    match v.kind {
+        PowertrainKind::Bev => match batt {
+            Some(b) => Ok((Channel::Battery, b, notes)),
+            None => Err(Error::input(ctx, "a BEV's trip needs a battery channel (battery_power_kw, or battery_voltage_v with battery_current_a)")),
+        },
+        PowertrainKind::Conventional => match fuel {
+            Some(f) => Ok((Channel::Fuel, f, notes)),
+            None => Err(Error::input(ctx, "a conventional vehicle's trip needs a fuel channel (fuel_rate_gps, fuel_rate_ccps or fuel_power_kw)")),
+        },
+        PowertrainKind::Phev => match (fuel, batt) {
+            (Some(f), Some(b)) => Ok((Channel::FuelAndBattery, f.iter().zip(&b).map(|(x, y)| x + y).collect(), notes)),
+            (Some(f), None) => {
+                notes.push("only fuel was measured: the PHEV's battery energy is not compared".into());
+                Ok((Channel::Fuel, f, notes))
+            }
+            (None, Some(b)) => {
+                notes.push("only battery energy was measured: the PHEV's fuel is not compared".into());
+                Ok((Channel::Battery, b, notes))
+            }
+            (None, None) => Err(Error::input(ctx, "a PHEV's trip needs a fuel or a battery channel")),
+        },
+    }
+}
+
+/// Cumulative trapezoidal integral.
+fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(t.len());
+    let mut acc = 0.0;
+    for k in 0..t.len() {
+        if k > 0 {
+            acc += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
+        }
+        out.push(acc);
+    }
+    out
+}
+
+/// Linear interpolation of a monotone-time series (clamped at the ends).
+pub fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
+    if t.is_empty() {
+        return 0.0;
+    }
+    if x <= t[0] {
+        return y[0];
+    }
+    let n = t.len();
+    if x >= t[n - 1] {
+        return y[n - 1];
+    }
+    let i = t.partition_point(|&v| v <= x);
+    let (t0, t1) = (t[i - 1], t[i]);
+    y[i - 1] + (y[i] - y[i - 1]) * (x - t0) / (t1 - t0)
+}
+
+/// Centred means of `y` at whole seconds (a 10 Hz log becomes 1 Hz).
+fn to_1hz(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(grid.len());
+    let mut j = 0;
+    for &g in grid {
+        while j < t.len() && t[j] < g - 0.5 {
+            j += 1;
+        }
+        let (mut s, mut n) = (0.0, 0usize);
+        let mut k = j;
+        while k < t.len() && t[k] < g + 0.5 {
+            s += y[k];
+            n += 1;
+            k += 1;
+        }
+        out.push(if n > 0 { s / n as f64 } else { interp(t, y, g) });
+    }
+    out
+}
+
+impl TripData {
+    pub fn new(trip: &MeasuredTrip, v: &Vehicle) -> Result<TripData> {
+        let ctx = trip.name.as_str();
+        let n = trip.time_s.len();
+        if n < 3 {
+            return Err(Error::input(ctx, format!("a measured trip needs at least 3 samples, got {n}")));
+        }
+        let t_end = trip.time_s[n - 1] - trip.time_s[0];
+        if t_end < 3.0 * WINDOW_S * N_FOLDS as f64 {
+            return Err(Error::input(ctx, format!("the trip lasts {t_end:.0} s; the diagnosis needs at least {:.0} s", 3.0 * WINDOW_S * N_FOLDS as f64)));
+        }
+        let (channel, power, mut notes) = measured_power(trip, v)?;
+        notes.extend(trip.notes.iter().cloned());
+        let t0 = trip.time_s[0];
+        let t: Vec<f64> = trip.time_s.iter().map(|x| x - t0).collect();
+        let grade = trip.grade_series_pct(GRADE_WINDOW_M);
+        // The model drives the measured trace at 1 Hz (finer logs are
+        // averaged; coarser ones are used as they are).
+        let median_dt = {
+            let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            d.sort_by(f64::total_cmp);
+            d[d.len() / 2]
+        };
+        let (rt, rv, rg) = if median_dt < 0.9 {
+            let grid: Vec<f64> = (0..=(t_end.floor() as usize)).map(|k| k as f64).collect();
+            (grid.clone(), to_1hz(&t, &trip.speed_mps, &grid), to_1hz(&t, &grade, &grid))
+        } else {
+            (t.clone(), trip.speed_mps.clone(), grade)
+        };
+        let rv: Vec<f64> = rv.into_iter().map(|s| if s < STANDSTILL_MPS { 0.0 } else { s }).collect();
+        let route = Route::from_cycle(trip.name.clone(), &rt, &rv, Some(&rg))?;
+        let cum_j = cumulative(&t, &power);
+        // Windows over the span the model drives.
+        let span = *rt.last().expect("at least 3 samples");
+        let nw = ((span / WINDOW_S).floor() as usize).max(1);
+        let mut edges_s: Vec<f64> = (0..=nw).map(|k| k as f64 * WINDOW_S).collect();
+        if span - edges_s[nw] > 0.5 * WINDOW_S {
+            edges_s.push(span);
+        } else {
+            edges_s[nw] = span;
+        }
+        let measured_j: Vec<f64> = edges_s.windows(2).map(|w| interp(&t, &cum_j, w[1]) - interp(&t, &cum_j, w[0])).collect();
+        let fold = (0..measured_j.len()).map(|w| (w / BLOCK_WINDOWS) % N_FOLDS).collect();
+        let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64);
+        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, cum_t_s: t, cum_j, notes, mean_ambient_c })
+    }
+
+    /// Simulates with the trace; the model's energy of the compared channel
+    /// per step, J, with the post effects applied.
+    pub fn step_energies(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> (Vec<Step>, Vec<f64>) {
+        let opts = SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true };
+        let trace = match simulate(v, &self.route, &opts) {
+            Ok(r) => r.trace,
+            Err(_) => Vec::new(),
+        };
+        let mut e: Vec<f64> = Vec::with_capacity(trace.len());
+        let mut fuel: Vec<f64> = Vec::with_capacity(trace.len());
+        for s in &trace {
+            let f = s.fuel_w * s.dt_s;
+            let b = s.battery_terminal_w * s.dt_s;
+            fuel.push(f);
+            e.push(match self.channel {
+                Channel::Battery => b,
+                Channel::Fuel => f,
+                Channel::FuelAndBattery => f + b,
+            });
+        }
+        if self.channel != Channel::Battery {
+            for &(eff, x) in post {
+                match eff {
+                    EffectKind::ColdStart if x != 0.0 => {
+                        // Extra fuel ∝ fuel × exp(−t/τ), scaled to x kJ in total.
+                        let w: Vec<f64> = trace.iter().zip(&fuel).map(|(s, f)| f * (-(s.time_s - 0.5 * s.dt_s) / COLD_START_TAU_S).exp()).collect();
+                        let sum: f64 = w.iter().sum();
+                        if sum > 0.0 {
+                            for (ek, wk) in e.iter_mut().zip(&w) {
+                                *ek += x * 1000.0 * wk / sum;
+                            }
+                        }
+                    }
+                    EffectKind::FuelCutoff if x != 0.0 => {
+                        for ((ek, s), f) in e.iter_mut().zip(&trace).zip(&fuel) {
+                            if s.case == Case::Brake {
+                                *ek -= x * f;
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        (trace, e)
+    }
+
+    /// Energies per window from step energies (each step's energy spread
+    /// evenly over its duration).
+    pub fn windows_from_steps(&self, trace: &[Step], e: &[f64]) -> Vec<f64> {
+        let mut t = Vec::with_capacity(trace.len() + 1);
+        let mut c = Vec::with_capacity(trace.len() + 1);
+        t.push(0.0);
+        c.push(0.0);
+        let mut acc = 0.0;
+        for (s, ek) in trace.iter().zip(e) {
+            acc += ek;
+            t.push(s.time_s);
+            c.push(acc);
+        }
+        self.edges_s.windows(2).map(|w| interp(&t, &c, w[1]) - interp(&t, &c, w[0])).collect()
+    }
+
+    /// Measured energy between two times, J.
+    pub fn measured_between(&self, a: f64, b: f64) -> f64 {
+        interp(&self.cum_t_s, &self.cum_j, b) - interp(&self.cum_t_s, &self.cum_j, a)
+    }
+}
+
+impl Observer for TripData {
+    fn measured(&self) -> &[f64] {
+        &self.measured_j
+    }
+    fn fold(&self) -> &[usize] {
+        &self.fold
+    }
+    fn n_folds(&self) -> usize {
+        N_FOLDS
+    }
+    fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
+        let (trace, e) = self.step_energies(v, post);
+        self.windows_from_steps(&trace, &e)
+    }
+}
