@@ -188,6 +188,180 @@ pub fn rank_summaries(summaries: &[Summary], weight: f64, objective: Objective) 
     rank(summaries, weight, objective)
 }
 
+// ---- the sim-to-real diagnosis ----
+
+/// What the page asks the diagnosis for. File contents cross as bytes
+/// (separate arguments of the wasm call), named here.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiagnoseRequest {
+    pub vehicle: VehicleSpec,
+    pub measured_file: String,
+    #[serde(default)]
+    pub calibrate_file: Option<String>,
+    #[serde(default)]
+    pub validate_file: Option<String>,
+}
+
+/// A trip as a share link carries it: 1 Hz, quantised (speed cm/s, grade
+/// 0.01 %, power 10 W), the channels the diagnosis used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompactTrip {
+    pub name: String,
+    pub speed_cmps: Vec<i64>,
+    pub grade_cpct: Vec<i64>,
+    /// Battery terminal power, 10 W (discharge positive); empty if not measured.
+    #[serde(default)]
+    pub battery_dw: Vec<i64>,
+    /// Fuel power, 10 W; empty if not measured.
+    #[serde(default)]
+    pub fuel_dw: Vec<i64>,
+}
+
+/// Most samples of a compact trip (a day of 1 Hz driving).
+pub const MAX_COMPACT_SAMPLES: usize = 86_400;
+
+impl CompactTrip {
+    /// The compact trip as measured-trip CSV text (what `diagnose` reads).
+    pub fn to_csv(&self) -> Result<String> {
+        let n = self.speed_cmps.len();
+        let ctx = format!("shared trip `{}`", self.name);
+        if !(3..=MAX_COMPACT_SAMPLES).contains(&n) {
+            return Err(Error::input(&ctx, format!("expected 3 to {MAX_COMPACT_SAMPLES} samples, got {n}")));
+        }
+        for (what, col) in [("grade_cpct", &self.grade_cpct), ("battery_dw", &self.battery_dw), ("fuel_dw", &self.fuel_dw)] {
+            if !col.is_empty() && col.len() != n {
+                return Err(Error::field(&ctx, what, format!("{} values for {n} samples", col.len())));
+            }
+        }
+        if self.battery_dw.is_empty() && self.fuel_dw.is_empty() {
+            return Err(Error::input(&ctx, "no energy channel (battery_dw or fuel_dw)"));
+        }
+        let mut out = format!("# name: {}\ntime_s,speed_mps,grade_pct", self.name.replace(['\n', '\r'], " "));
+        if !self.battery_dw.is_empty() {
+            out += ",battery_power_kw";
+        }
+        if !self.fuel_dw.is_empty() {
+            out += ",fuel_power_kw";
+        }
+        out.push('\n');
+        for k in 0..n {
+            out += &format!("{k},{},{}", self.speed_cmps[k] as f64 / 100.0, self.grade_cpct.get(k).copied().unwrap_or(0) as f64 / 100.0);
+            if !self.battery_dw.is_empty() {
+                out += &format!(",{}", self.battery_dw[k] as f64 / 100.0);
+            }
+            if !self.fuel_dw.is_empty() {
+                out += &format!(",{}", self.fuel_dw[k] as f64 / 100.0);
+            }
+            out.push('\n');
+        }
+        Ok(out)
+    }
+
+    /// A measured trip reduced to what the diagnosis uses, at 1 Hz.
+    pub fn from_trip(trip: &crate::io::measured::MeasuredTrip, v: &Vehicle) -> Result<CompactTrip> {
+        let data = crate::diagnosis::TripData::new(trip, v)?;
+        let end = data.route.total_time_s().floor() as usize;
+        let (t_route, v_route) = data.route.to_time_series();
+        let grade: Vec<f64> = trip.grade_series_pct(crate::diagnosis::trip::GRADE_WINDOW_M);
+        let t_raw: Vec<f64> = trip.time_s.iter().map(|t| t - trip.time_s[0]).collect();
+        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new() };
+        // Mean power over each second of the measured channel(s), so the
+        // energy is kept; speed and grade as the model drove them.
+        let per_second = |series: &[f64]| -> Vec<i64> {
+            let cum = {
+                let mut acc = 0.0;
+                let mut out = vec![0.0];
+                for k in 1..t_raw.len() {
+                    acc += 0.5 * (series[k] + series[k - 1]) * (t_raw[k] - t_raw[k - 1]);
+                    out.push(acc);
+                }
+                out
+            };
+            (0..=end).map(|k| {
+                let (a, b) = ((k as f64 - 0.5).max(0.0), (k as f64 + 0.5).min(end as f64));
+                let e = crate::diagnosis::trip::interp(&t_raw, &cum, b) - crate::diagnosis::trip::interp(&t_raw, &cum, a);
+                let dt = (b - a).max(1e-9);
+                (e / dt / 10.0).round() as i64
+            }).collect()
+        };
+        for k in 0..=end {
+            let t = k as f64;
+            c.speed_cmps.push((crate::diagnosis::trip::interp(&t_route, &v_route, t) * 100.0).round() as i64);
+            c.grade_cpct.push((crate::diagnosis::trip::interp(&t_raw, &grade, t) * 100.0).round() as i64);
+        }
+        if let Some(b) = &trip.battery_power_w {
+            c.battery_dw = per_second(b);
+        }
+        if let Some(f) = &trip.fuel {
+            let fuel = v.fuel().ok_or_else(|| Error::input(&trip.file, "fuel measured but the vehicle has no engine"))?.properties();
+            let j_per_g = fuel.lhv_kwh_per_kg * 3.6e6 / 1000.0;
+            let g_per_cc = fuel.density_kg_per_gal / crate::units::L_PER_GAL;
+            let w: Vec<f64> = match f {
+                crate::io::measured::FuelChannel::PowerW(w) => w.clone(),
+                crate::io::measured::FuelChannel::MassGps(g) => g.iter().map(|x| x * j_per_g).collect(),
+                crate::io::measured::FuelChannel::VolumeCcps(cc) => cc.iter().map(|x| x * g_per_cc * j_per_g).collect(),
+            };
+            c.fuel_dw = per_second(&w);
+        }
+        Ok(c)
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DiagnoseResponse {
+    /// A trip log: the diagnosis and the trip as a link carries it.
+    Trip { diagnosis: Box<crate::diagnosis::Diagnosis>, compact: CompactTrip },
+    /// A component measurement (`route,quantity,measured`).
+    Table { diagnosis: Box<crate::diagnosis::table::TableDiagnosis> },
+}
+
+/// The bundled drive cycles a component table may name (by file name,
+/// e.g. `udds` or `../../cycles/udds.csv`).
+fn bundled_cycle(name: &str) -> Result<Route> {
+    let base = crate::io::route_name_from_file(name, "csv");
+    let text = match base.as_str() {
+        "udds" => include_str!("../routes/cycles/udds.csv"),
+        "hwfet" => include_str!("../routes/cycles/hwfet.csv"),
+        "us06" => include_str!("../routes/cycles/us06.csv"),
+        _ => return Err(Error::input(name, "in the page a component measurement may name the bundled cycles udds, hwfet and us06")),
+    };
+    route_csv::parse(&base, text)
+}
+
+/// Diagnoses an uploaded measured trip (or component table) for a vehicle,
+/// with an optional calibration trip and a second trip to validate on.
+pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>, validate: Option<&[u8]>) -> Result<DiagnoseResponse> {
+    use crate::diagnosis::{self, table, Adjusted};
+    use crate::io::measured as m;
+    let v = Vehicle::from_spec(&req.vehicle)?;
+    let mut adj = Adjusted::new(&v);
+    let mut calibration = None;
+    if let Some(bytes) = calibrate {
+        let name = req.calibrate_file.as_deref().unwrap_or("calibration trip");
+        let (a, c) = diagnosis::calibrate(&v, &m::parse_bytes(name, bytes)?)?;
+        adj = a;
+        calibration = Some(c);
+    }
+    let (text, _) = m::text_from_bytes(measured);
+    if table::looks_like_table(&text) {
+        let (routes, rows) = table::parse_table(&req.measured_file, &text, &mut |n| bundled_cycle(n))?;
+        let data = table::TableData::new(&req.measured_file, &adj.vehicle, routes, rows)?;
+        return Ok(DiagnoseResponse::Table { diagnosis: Box::new(table::diagnose_table(&req.measured_file, &adj, &data)) });
+    }
+    let trip = m::parse_bytes(&req.measured_file, measured)?;
+    let other = match validate {
+        Some(b) => Some(m::parse_bytes(req.validate_file.as_deref().unwrap_or("validation trip"), b)?),
+        None => None,
+    };
+    let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
+    d.calibration = calibration;
+    let compact = CompactTrip::from_trip(&trip, &v)?;
+    Ok(DiagnoseResponse::Trip { diagnosis: Box::new(d), compact })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

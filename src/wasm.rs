@@ -123,6 +123,22 @@ pub fn simplify_route(route: JsValue, k: usize) -> Result<JsValue, JsError> {
     to_js(&r.decimated(k))
 }
 
+/// Diagnoses a measured trip (or component table): `request` is a
+/// `DiagnoseRequest` (vehicle, file names), the files' bytes cross as
+/// `Uint8Array`s (UTF-8 or Latin-1 text).
+#[wasm_bindgen]
+pub fn diagnose(request: JsValue, measured: &[u8], calibrate: Option<Box<[u8]>>, validate: Option<Box<[u8]>>) -> Result<JsValue, JsError> {
+    let req: api::DiagnoseRequest = from_js("diagnose", request)?;
+    to_js(&api::diagnose(&req, measured, calibrate.as_deref(), validate.as_deref()).map_err(err)?)
+}
+
+/// A shared (compact) trip back as measured-trip CSV bytes, to diagnose.
+#[wasm_bindgen]
+pub fn compact_trip_csv(compact: JsValue) -> Result<String, JsError> {
+    let c: api::CompactTrip = from_js("shared trip", compact)?;
+    c.to_csv().map_err(err)
+}
+
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests
 /// check that a panic becomes a readable message (`last_panic`) and that a
 /// fresh module instance works afterwards, as the page's restart does.

@@ -44,6 +44,18 @@ USAGE:
   --validate carries the fitted effect to a second trip. FILE may also be a
   component measurement: CSV `route,quantity,measured` (kWh per Appendix A row,
   routes as files relative to it).
+  ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
+                 [--seed N]
+  ecoroute diagnose-check [--quick] [--noise LEVEL] [--json]
+
+  synth writes a synthetic measured trip (CSV) of a BEV or conventional preset
+  driving ROUTE, from an independent forward-facing 10 Hz simulation, with one
+  effect injected: accessory_power=W, mass=KG, headwind=MPS, regen_fraction=F,
+  rolling_resistance=FACTOR, aero_drag=FACTOR or cold_start=AMBIENT_C.
+  diagnose-check runs the diagnosis over synthetic measured trips of the
+  i3-2014 and camry-2018 (an independent forward simulation with one effect
+  injected, or none, withheld from the diagnosis) and prints the confusion
+  matrix, magnitude errors and held-out gaps.
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -94,6 +106,10 @@ struct Args {
     measured: Option<String>,
     validate: Option<String>,
     calibrate: Option<String>,
+    quick: bool,
+    noise: Option<f64>,
+    inject: Option<String>,
+    seed: Option<f64>,
 }
 
 fn number(flag: &str, v: std::ffi::OsString) -> Result<f64, Failure> {
@@ -125,6 +141,10 @@ fn run() -> Result<(), Failure> {
             Long("measured") => a.measured = Some(p.value()?.to_string_lossy().to_string()),
             Long("validate") => a.validate = Some(p.value()?.to_string_lossy().to_string()),
             Long("calibrate") => a.calibrate = Some(p.value()?.to_string_lossy().to_string()),
+            Long("quick") => a.quick = true,
+            Long("inject") => a.inject = Some(p.value()?.to_string_lossy().to_string()),
+            Long("seed") => a.seed = Some(number("--seed", p.value()?)?),
+            Long("noise") => a.noise = Some(number("--noise", p.value()?)?),
             Long("charge-balance") => a.charge_balance = true,
             Long("json") => a.json = true,
             Long("trace") => a.trace = true,
@@ -141,6 +161,8 @@ fn run() -> Result<(), Failure> {
         "simulate" => cmd_simulate(&a),
         "rank" => cmd_rank(&a),
         "diagnose" => cmd_diagnose(&a),
+        "diagnose-check" => cmd_diagnose_check(&a),
+        "synth" => cmd_synth(&a),
         other => Err(Failure::Usage(format!("unknown command `{other}`"))),
     }
 }
@@ -389,4 +411,59 @@ fn print_verdict(verdict: &str, reason: &str, effects: &[diagnosis::EffectReport
         say!("   {:<38} {:>12} {:>20} {:>9.0}% {:>+12.1}", format!("{}{flag}", e.name), mag.join(" "), e.unit, e.fit_improvement_pct, e.heldout_gap_after_pct);
     }
     say!("\n  verdict: {verdict}: {reason}");
+}
+
+fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
+    let noise = a.noise.unwrap_or(1.0);
+    if !(0.0..=10.0).contains(&noise) {
+        return Err(Failure::Usage(format!("--noise: expected a level from 0 to 10, got {noise}")));
+    }
+    let r = diagnosis::check::run(&["i3-2014", "camry-2018"], noise, a.quick)?;
+    if a.json {
+        say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
+        return Ok(());
+    }
+    for c in &r.calibrations {
+        let list: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
+        say!("calibration on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, list.join(", "), c.gap_before_pct, c.gap_after_pct);
+    }
+    say!("\n{} trips at noise level {noise}\n", r.cases.len());
+    say!("{}", r.confusion_markdown());
+    say!("identified: {:.1} % of trips with an effect (target >= 90 %)", r.identification_pct);
+    say!("none: {:.1} % of trips without (target >= 90 %)", r.none_pct);
+    say!("median magnitude error: {:.1} % (target <= 20 %)", r.median_magnitude_error_pct);
+    say!("median held-out gap: {:.2} % before, {:.2} % after; median ratio after/before {:.2} (target <= 0.33)", r.median_gap_before_pct, r.median_gap_after_pct, r.median_gap_ratio);
+    Ok(())
+}
+
+fn cmd_synth(a: &Args) -> Result<(), Failure> {
+    use ecoroute::synth::{self, Injection, Noise, SynthCar, Target};
+    let spec = vehicle_spec(a)?;
+    let car = SynthCar::from_spec(&spec)?;
+    let [route] = a.routes.as_slice() else {
+        return Err(Failure::Usage("synth needs exactly one --route FILE".into()));
+    };
+    let target = Target::from_route(&load_route(route)?);
+    let injection = match a.inject.as_deref() {
+        None | Some("none") => Injection::None,
+        Some(s) => {
+            let (name, value) = s.split_once('=').ok_or_else(|| Failure::Usage(format!("--inject {s}: expected NAME=VALUE")))?;
+            let x: f64 = value.parse().ok().filter(|x: &f64| x.is_finite()).ok_or_else(|| Failure::Usage(format!("--inject {s}: expected a number after `=`")))?;
+            match name {
+                "accessory_power" => Injection::AccessoryPower { watts: x },
+                "mass" => Injection::Mass { kg: x },
+                "headwind" => Injection::Headwind { mps: x },
+                "regen_fraction" => Injection::RegenFraction { fraction: x },
+                "rolling_resistance" => Injection::RollingResistance { factor: x },
+                "aero_drag" => Injection::AeroDrag { factor: x },
+                "cold_start" => Injection::ColdStart { ambient_c: x },
+                other => return Err(Failure::Usage(format!("--inject: unknown effect `{other}`"))),
+            }
+        }
+    };
+    let noise = Noise { level: a.noise.unwrap_or(1.0) };
+    let seed = a.seed.unwrap_or(1.0).max(0.0) as u64;
+    let t = synth::try_generate(&car, &target, injection, noise, seed)?;
+    print!("# name: {}\n# synthetic: ecoroute synth, injected {} (truth {}), energy {:.0} kJ ({:.0} kJ without)\n{}", t.name, t.injection.name(), t.truth_magnitude.map_or("-".to_string(), |m| format!("{m:.4}")), t.energy_j / 1000.0, t.energy_without_j / 1000.0, t.csv);
+    Ok(())
 }

@@ -5,8 +5,11 @@
 //! the diagnosis works.
 //!
 //! Procedure per car, as a user would do it: calibrate the model once on a
-//! trip of the car without any effect (US06, a cycle not among the test
-//! routes), then diagnose every test trip with the calibrated vehicle.
+//! trip of the car without any effect (a dynamometer session of UDDS, HWFET
+//! and US06, as ANL's D3 tests are), then diagnose every test trip with the
+//! calibrated vehicle: UDDS and HWFET driven again (other seeds: other
+//! driver wander and sensor noise), the thesis' Town 1 and Bypass 1, and
+//! hilly variants — routes the calibration never saw.
 
 use std::collections::BTreeMap;
 
@@ -113,6 +116,14 @@ pub fn injections(bev: bool, quick: bool) -> Vec<Injection> {
     v
 }
 
+/// The calibration drive: a dynamometer session of UDDS, HWFET and US06
+/// (as ANL's D3 tests are), driven once with its own seed.
+pub fn calibration_target() -> Target {
+    let parts = [route("udds", UDDS), route("hwfet", HWFET), route("us06", US06)];
+    let r = Route::concat("calibration drive (UDDS + HWFET + US06)", &[&parts[0], &parts[1], &parts[2]]).expect("bundled routes join");
+    Target::from_route(&r)
+}
+
 fn median(mut xs: Vec<f64>) -> f64 {
     if xs.is_empty() {
         return f64::NAN;
@@ -140,7 +151,7 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckR
         let v = Vehicle::from_spec(&spec)?;
         let car = SynthCar::from_spec(&spec)?;
         let bev = v.engine.is_none();
-        let cal_trip = synth::generate(&car, &Target::from_route(&route("us06", US06)), Injection::None, noise, 1000 + vi as u64);
+        let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, 1000 + vi as u64);
         let (adj, cal) = calibrate(&v, &trip_of(&cal_trip)?)?;
         calibrations.push(cal);
         let mut seed = 1 + 10_000 * vi as u64;

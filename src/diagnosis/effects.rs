@@ -14,7 +14,7 @@
 
 use serde::Serialize;
 
-use crate::vehicle::{PowertrainKind, Vehicle};
+use crate::vehicle::Vehicle;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -30,6 +30,8 @@ pub enum EffectKind {
     BatteryResistance,
     ColdStart,
     FuelCutoff,
+    EngineEfficiency,
+    EngineFriction,
 }
 
 /// Time constant of the cold-start fuel penalty, s: an engine's coolant
@@ -39,7 +41,7 @@ pub enum EffectKind {
 pub const COLD_START_TAU_S: f64 = 200.0;
 
 impl EffectKind {
-    pub const ALL: [EffectKind; 11] = [
+    pub const ALL: [EffectKind; 13] = [
         EffectKind::AccessoryPower,
         EffectKind::Mass,
         EffectKind::AeroDrag,
@@ -51,6 +53,8 @@ impl EffectKind {
         EffectKind::BatteryResistance,
         EffectKind::ColdStart,
         EffectKind::FuelCutoff,
+        EffectKind::EngineEfficiency,
+        EffectKind::EngineFriction,
     ];
 
     pub fn name(self) -> &'static str {
@@ -66,6 +70,8 @@ impl EffectKind {
             EffectKind::BatteryResistance => "battery_resistance",
             EffectKind::ColdStart => "cold_start",
             EffectKind::FuelCutoff => "fuel_cutoff",
+            EffectKind::EngineEfficiency => "engine_efficiency",
+            EffectKind::EngineFriction => "engine_friction",
         }
     }
 
@@ -87,6 +93,8 @@ impl EffectKind {
             EffectKind::BatteryResistance => "× R_int",
             EffectKind::ColdStart => "kJ extra fuel",
             EffectKind::FuelCutoff => "fraction of deceleration fuel cut",
+            EffectKind::EngineEfficiency => "× η_thermo",
+            EffectKind::EngineFriction => "× FMEP",
         }
     }
 
@@ -104,6 +112,8 @@ impl EffectKind {
             EffectKind::BatteryResistance => "battery internal resistance different from Eq 3-46 (cold or aged battery)",
             EffectKind::ColdStart => "warm-up fuel of an engine started cold",
             EffectKind::FuelCutoff => "deceleration fuel cut-off the thesis' engine does not do (3.3.7.4)",
+            EffectKind::EngineEfficiency => "an engine more or less efficient at load than Eq 3-71's η_thermo = 0.43 (a calibration constant)",
+            EffectKind::EngineFriction => "engine friction different from the FMEP of Eq 3-74 (a calibration constant)",
         }
     }
 
@@ -114,7 +124,7 @@ impl EffectKind {
             EffectKind::RegenFraction => v.regen.is_some() && v.motor.is_some(),
             EffectKind::MotorEfficiency => v.motor.is_some(),
             EffectKind::BatteryResistance => v.battery.as_ref().is_some_and(|b| b.r_int_ohm > 0.0),
-            EffectKind::ColdStart | EffectKind::FuelCutoff => has_engine,
+            EffectKind::ColdStart | EffectKind::FuelCutoff | EffectKind::EngineEfficiency | EffectKind::EngineFriction => has_engine,
             _ => true,
         }
     }
@@ -147,7 +157,16 @@ impl EffectKind {
             EffectKind::BatteryResistance => (0.3, 6.0),
             EffectKind::ColdStart => (0.0, 0.5 * fuel_kj.max(0.0)),
             EffectKind::FuelCutoff => (0.0, 1.0),
+            // η_thermo 0.30–0.56 around the thesis' 0.43.
+            EffectKind::EngineEfficiency => (0.7, 1.3),
+            EffectKind::EngineFriction => (0.3, 3.0),
         }
+    }
+
+    /// A constant of the car rather than an effect of a trip: used to
+    /// calibrate, not offered as a diagnosis.
+    pub fn is_calibration_only(self) -> bool {
+        matches!(self, EffectKind::EngineEfficiency | EffectKind::EngineFriction)
     }
 
     /// Acts after the simulation, on the fuel series?
@@ -156,7 +175,9 @@ impl EffectKind {
     }
 
     /// Applies an in-model effect at magnitude `x` to `v` (post effects are
-    /// applied to the series by the caller).
+    /// applied to the series by the caller). Additive effects add, factors
+    /// multiply, and the regen fraction is set: so each acts relative to the
+    /// vehicle it is given, a calibrated one included.
     pub fn apply(self, v: &mut Vehicle, x: f64) {
         match self {
             EffectKind::AccessoryPower => v.accessory_w = (v.accessory_w + x).max(0.0),
@@ -169,7 +190,7 @@ impl EffectKind {
                 g.rolling_mass_kg = (g.mass_kg + rolling_extra).max(1.0);
             }
             EffectKind::AeroDrag => v.glider.cda_m2 *= x,
-            EffectKind::Headwind => v.glider.headwind_mps = x,
+            EffectKind::Headwind => v.glider.headwind_mps += x,
             EffectKind::RollingResistance => {
                 v.glider.crr0 *= x;
                 v.glider.crr1_s_per_m *= x;
@@ -181,7 +202,7 @@ impl EffectKind {
             }
             EffectKind::MotorEfficiency => {
                 if let Some(m) = v.motor.as_mut() {
-                    m.loss_scale = x.max(0.0);
+                    m.loss_scale *= x.max(0.0);
                 }
             }
             EffectKind::DrivelineLoss => {
@@ -195,6 +216,19 @@ impl EffectKind {
                     b.r_int_ohm *= x.max(0.0);
                 }
             }
+            EffectKind::EngineEfficiency => {
+                if let Some(e) = v.engine.as_mut() {
+                    e.eta_thermo *= x.max(0.01);
+                }
+            }
+            EffectKind::EngineFriction => {
+                if let Some(e) = v.engine.as_mut() {
+                    let k = x.max(0.0);
+                    e.fmep0_kpa *= k;
+                    e.fmep1_kpa_per_rad_s *= k;
+                    e.fmep2_kpa_per_rad_s2 *= k;
+                }
+            }
             EffectKind::ColdStart | EffectKind::FuelCutoff => {}
         }
     }
@@ -203,10 +237,4 @@ impl EffectKind {
 /// The effects that can exist on `v`, in the order of [`EffectKind::ALL`].
 pub fn candidates(v: &Vehicle) -> Vec<EffectKind> {
     EffectKind::ALL.into_iter().filter(|e| e.applies(v)).collect()
-}
-
-/// Is the conventional-only cold start meaningful here (a powertrain whose
-/// engine runs from the start)?
-pub fn engine_always_on(v: &Vehicle) -> bool {
-    v.kind == PowertrainKind::Conventional
 }

@@ -27,6 +27,9 @@ pub trait Observer {
     /// Fold of each observation, 0..n_folds.
     fn fold(&self) -> &[usize];
     fn n_folds(&self) -> usize;
+    /// Weight of each observation in the squared error: 1/variance of what
+    /// the model and the measurement may differ by there.
+    fn weight(&self) -> &[f64];
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64>;
 }
 
@@ -54,6 +57,7 @@ enum Subset {
 fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
     let m = obs.measured();
     let f = obs.fold();
+    let w = obs.weight();
     let mut acc = 0.0;
     for i in 0..m.len() {
         let keep = match s {
@@ -62,7 +66,7 @@ fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
         };
         if keep {
             let r = m[i] - sim[i];
-            acc += r * r;
+            acc += w[i] * r * r;
         }
     }
     acc
@@ -89,7 +93,7 @@ pub struct Param {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Candidate {
     pub params: Vec<Param>,
-    /// Σ held-out squared error, J².
+    /// Σ held-out weighted squared error.
     pub cv_sse: f64,
     /// cv_sse · (1 + λ·p).
     pub score: f64,
@@ -242,7 +246,8 @@ fn finish(obs: &dyn Observer, base: &Vehicle, effects: Vec<EffectKind>, bounds: 
             }
         }
     }
-    let cv: f64 = (0..m.len()).map(|i| (m[i] - heldout[i]).powi(2)).sum();
+    let w = obs.weight();
+    let cv: f64 = (0..m.len()).map(|i| w[i] * (m[i] - heldout[i]).powi(2)).sum();
     let n = m.len() as f64;
     let p = effects.len() as f64;
     let sse_full = sse(obs, &full_sim, Subset::All);

@@ -37,6 +37,15 @@ pub use trip::{Channel, TripData};
 /// model and the measurement can be expected to agree to, %: the thesis'
 /// own validation counts ±3 % on a cycle's energy as agreement (4.7).
 pub const NOISE_GAP_PCT: f64 = 3.0;
+/// A candidate that lowers the held-out error by at least this share is
+/// chosen even when the gap is within the noise band (a strong signature,
+/// e.g. regeneration on a trip whose net gap happens to be small).
+pub const STRONG_IMPROVEMENT: f64 = 0.3;
+/// After a calibration, the noise band is twice the spread of the calibrated
+/// model's gap between 5-minute blocks of the calibration trip (how well the
+/// model can follow this car from one stretch to the next), within 3–10 %.
+pub const BAND_BLOCK_WINDOWS: usize = 30;
+pub const BAND_MAX_PCT: f64 = 10.0;
 /// Pairs are tried among this many best single effects.
 pub const PAIR_POOL: usize = 3;
 
@@ -115,6 +124,8 @@ pub struct Calibration {
     pub effects: Vec<ParamReport>,
     pub gap_before_pct: f64,
     pub gap_after_pct: f64,
+    /// The noise band it sets for diagnoses, ± %.
+    pub noise_gap_pct: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -176,6 +187,9 @@ impl Observer for WithFixed<'_> {
     fn n_folds(&self) -> usize {
         self.inner.n_folds()
     }
+    fn weight(&self) -> &[f64] {
+        self.inner.weight()
+    }
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
         let mut all = self.post.clone();
         all.extend_from_slice(post);
@@ -189,11 +203,16 @@ pub struct Adjusted {
     pub vehicle: Vehicle,
     pub post: Vec<(EffectKind, f64)>,
     pub applied: Vec<(EffectKind, f64)>,
+    /// A gap within ± this is within the noise, %.
+    pub noise_gap_pct: f64,
+    /// Constants of the car a calibration fixed: not offered as a trip's
+    /// diagnosis afterwards (they do not change from trip to trip).
+    pub fixed: Vec<EffectKind>,
 }
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new() }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new() }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();
@@ -240,6 +259,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let mut singles: Vec<Candidate> = effects::candidates(v)
         .into_iter()
         .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
+        .filter(|e| calibrating || (!e.is_calibration_only() && !adj.fixed.contains(e)))
         .map(|e| fit::fit_single(obs, v, e, e.bounds(v, fuel_kj), e.neutral(v)))
         .collect();
     let lambda = if calibrating { CALIBRATION_LAMBDA } else { fit::LAMBDA_PER_PARAM };
@@ -261,10 +281,13 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let mut ranked: Vec<Candidate> = singles.into_iter().chain(pairs).collect();
     ranked.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
     let best = ranked.first().filter(|c| (calibrating || !c.any_at_bound()) && c.score < base.score);
+    let band = adj.noise_gap_pct;
+    let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
+    let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
     let (chosen, verdict, reason) = match best {
         Some(c) => {
             let after = gap_pct(m_sum, c.heldout_sim.iter().sum());
-            if !calibrating && gap_before_pct.abs() > NOISE_GAP_PCT && after.abs() > 0.5 * gap_before_pct.abs() {
+            if !calibrating && gap_before_pct.abs() > band && after.abs() > 0.5 * gap_before_pct.abs() {
                 (None, "unexplained".to_string(), format!("the best candidate, {}, leaves {after:+.1} % of a {gap_before_pct:+.1} % gap on held-out windows", c.name()))
             } else {
                 // A pair is named by its member that is best alone.
@@ -276,7 +299,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
                 (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
             }
         }
-        None if gap_before_pct.abs() <= NOISE_GAP_PCT => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within ±{NOISE_GAP_PCT} %, and no candidate predicts held-out windows better than the model as it is")),
+        None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
         None => (None, "unexplained".to_string(), format!("the gap is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
     };
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct }
@@ -435,6 +458,19 @@ pub fn chosen_effects(sel: &Selection) -> Vec<(EffectKind, f64)> {
     sel.chosen.map(|i| sel.ranked[i].effects()).unwrap_or_default()
 }
 
+/// The constants a calibration fits first, by powertrain.
+fn powertrain_constants(v: &Vehicle) -> Vec<EffectKind> {
+    use crate::vehicle::PowertrainKind::*;
+    match v.kind {
+        Conventional => vec![EffectKind::EngineEfficiency, EffectKind::EngineFriction],
+        Bev => vec![EffectKind::MotorEfficiency, EffectKind::DrivelineLoss],
+        Phev => vec![EffectKind::EngineEfficiency, EffectKind::MotorEfficiency],
+    }
+    .into_iter()
+    .filter(|e| e.applies(v))
+    .collect()
+}
+
 /// Stages of a calibration: each adds the best single effect or pair on top
 /// of the previous ones while it lowers the held-out error by more than the
 /// penalty.
@@ -449,6 +485,23 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     let mut gap_before = None;
     let mut gap_after = 0.0;
     let mut params = Vec::new();
+    // First the powertrain's own constants, which the thesis sets generically
+    // (Table 3-4's standard motor, Table 3-9's engine; 4.4 shows the Leaf's
+    // motor far better than the standard coefficients), fitted jointly.
+    let constants = powertrain_constants(v);
+    if constants.len() == 2 {
+        let wrapped = WithFixed { inner: &data, post: Vec::new() };
+        let fuel = fuel_kj(&data, &adj);
+        let fit1 = |e: EffectKind| fit::fit_single(&wrapped, v, e, e.bounds(v, fuel), e.neutral(v));
+        let (a, b) = (fit1(constants[0]), fit1(constants[1]));
+        let pair = fit::fit_pair(&wrapped, v, &a, &b);
+        let base = fit::baseline(&wrapped, v);
+        gap_before = Some(gap_pct(m_sum, base.full_sim.iter().sum()));
+        gap_after = gap_pct(m_sum, pair.heldout_sim.iter().sum());
+        params.extend(pair.params.iter().map(|p| ParamReport { name: p.effect.name().into(), magnitude: p.value, unit: p.effect.unit().into(), uncertainty: p.uncertainty, at_bound: p.at_bound }));
+        adj = adj.with(&pair.effects());
+        adj.fixed = constants.clone();
+    }
     for _ in 0..CALIBRATION_STAGES {
         let sel = select_with(&data, &adj, fuel_kj(&data, &adj), true);
         gap_before.get_or_insert(sel.gap_before_pct);
@@ -464,7 +517,20 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
         params.extend(effect_reports(&sel, &data)[i].params.clone());
         adj = adj.with(&c.effects());
     }
-    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after };
+    // The noise band from how the calibrated model's gap varies between
+    // 5-minute blocks of the calibration trip.
+    let sim = fit::evaluate(&WithFixed { inner: &data, post: adj.post.clone() }, &adj.vehicle, &[]);
+    let gaps: Vec<f64> = data
+        .measured_j
+        .chunks(BAND_BLOCK_WINDOWS)
+        .zip(sim.chunks(BAND_BLOCK_WINDOWS))
+        .filter(|(m, _)| m.len() * 2 >= BAND_BLOCK_WINDOWS)
+        .map(|(m, s)| gap_pct(m.iter().sum(), s.iter().sum()))
+        .collect();
+    let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
+    let sd = if gaps.len() > 1 { (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / (gaps.len() - 1) as f64).sqrt() } else { 0.0 };
+    adj.noise_gap_pct = (2.0 * sd).clamp(NOISE_GAP_PCT, BAND_MAX_PCT);
+    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct };
     Ok((adj, cal))
 }
 

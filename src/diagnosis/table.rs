@@ -85,6 +85,7 @@ pub struct TableData {
     pub rows: Vec<RowMeasurement>,
     measured: Vec<f64>,
     fold: Vec<usize>,
+    weight: Vec<f64>,
     n_folds: usize,
 }
 
@@ -106,7 +107,10 @@ impl TableData {
             measured.push(measured_j(v, &routes[r.route], &r.quantity, r.value).ok_or_else(|| Error::line(file, r.line, "L/100 km needs a vehicle with fuel"))?);
         }
         let (fold, n_folds) = if routes.len() >= 2 { (rows.iter().map(|r| r.route).collect(), routes.len()) } else { ((0..rows.len()).collect(), rows.len()) };
-        Ok(TableData { routes, rows, measured, fold, n_folds })
+        // Rows range from tens of Wh to kWh: each is weighted by its relative
+        // error (5 % of itself, at least 10 Wh).
+        let weight = measured.iter().map(|m: &f64| 1.0 / (0.05 * m.abs()).max(36e3).powi(2)).collect();
+        Ok(TableData { routes, rows, measured, fold, weight, n_folds })
     }
 }
 
@@ -119,6 +123,9 @@ impl Observer for TableData {
     }
     fn n_folds(&self) -> usize {
         self.n_folds
+    }
+    fn weight(&self) -> &[f64] {
+        &self.weight
     }
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
         let sims: Vec<Option<SimResult>> = self.routes.iter().map(|r| simulate(v, r, &SimOptions { record_trace: false, ..Default::default() }).ok()).collect();

@@ -24,6 +24,11 @@ pub const N_FOLDS: usize = 3;
 /// Grade from elevation: least-squares slope over this distance, m (the TU
 /// Munich elevation steps in whole metres).
 pub const GRADE_WINDOW_M: f64 = 150.0;
+/// Spread of a window's measured − model energy: this share of the window's
+/// energy plus a floor of FLOOR_SIGMA × the mean window energy (weights of
+/// the fit, 1/variance).
+pub const RELATIVE_SIGMA: f64 = 0.1;
+pub const FLOOR_SIGMA: f64 = 0.1;
 /// Speeds below this are standstill (sensor noise at rest), m/s.
 pub const STANDSTILL_MPS: f64 = 0.1;
 
@@ -60,6 +65,7 @@ pub struct TripData {
     /// Measured energy per window, J.
     pub measured_j: Vec<f64>,
     pub fold: Vec<usize>,
+    pub weight: Vec<f64>,
     /// Cumulative measured energy at the raw samples, J, and their times.
     pub cum_t_s: Vec<f64>,
     pub cum_j: Vec<f64>,
@@ -86,7 +92,7 @@ fn measured_power(trip: &MeasuredTrip, v: &Vehicle) -> Result<(Channel, Vec<f64>
     };
     let batt = trip.battery_power_w.clone();
     let fuel = trip.fuel.as_ref().and_then(fuel_w);
-    let ctx = trip.name.as_str();
+    let ctx = trip.file.as_str();
     match v.kind {
         PowertrainKind::Bev => match batt {
             Some(b) => Ok((Channel::Battery, b, notes)),
@@ -163,7 +169,7 @@ fn to_1hz(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {
 
 impl TripData {
     pub fn new(trip: &MeasuredTrip, v: &Vehicle) -> Result<TripData> {
-        let ctx = trip.name.as_str();
+        let ctx = trip.file.as_str();
         let n = trip.time_s.len();
         if n < 3 {
             return Err(Error::input(ctx, format!("a measured trip needs at least 3 samples, got {n}")));
@@ -204,8 +210,14 @@ impl TripData {
         }
         let measured_j: Vec<f64> = edges_s.windows(2).map(|w| interp(&t, &cum_j, w[1]) - interp(&t, &cum_j, w[0])).collect();
         let fold = (0..measured_j.len()).map(|w| (w / BLOCK_WINDOWS) % N_FOLDS).collect();
+        // A window's energy can differ from the model's by a share of itself
+        // (timing, lag, the model's own structure: RELATIVE_SIGMA) and by a
+        // floor (FLOOR_SIGMA of the mean window energy), as independent parts.
+        let mean_abs = measured_j.iter().map(|e: &f64| e.abs()).sum::<f64>() / measured_j.len() as f64;
+        let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
+        let weight = measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect();
         let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64);
-        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, cum_t_s: t, cum_j, notes, mean_ambient_c })
+        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c })
     }
 
     /// Simulates with the trace; the model's energy of the compared channel
@@ -286,6 +298,9 @@ impl Observer for TripData {
     }
     fn n_folds(&self) -> usize {
         N_FOLDS
+    }
+    fn weight(&self) -> &[f64] {
+        &self.weight
     }
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
         let (trace, e) = self.step_energies(v, post);

@@ -108,6 +108,8 @@ pub struct Column {
 pub struct MeasuredTrip {
     /// From a `# name:` comment, else the file name without extension.
     pub name: String,
+    /// The file it was read from, as given (for messages).
+    pub file: String,
     /// Strictly increasing, the first 0, s.
     pub time_s: Vec<f64>,
     /// ≥ 0, m/s.
@@ -855,7 +857,7 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         super::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, time_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, columns, ignored, notes })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, columns, ignored, notes })
 }
 
 /// Classifies the headers and picks the columns to read: the first of each
@@ -1579,6 +1581,7 @@ mod tests {
     fn empty_trip_methods_do_not_panic() {
         let t = MeasuredTrip {
             name: String::new(),
+            file: String::new(),
             time_s: vec![],
             speed_mps: vec![],
             grade_pct: None,

@@ -1,0 +1,194 @@
+//! The diagnosis' machinery: effects, fitting, choosing, errors. The proof on
+//! independent data (synthetic trips from `synth`, real trips) is in
+//! tests/diagnosis_check.rs; here the model is its own "measurement", so a
+//! fit must find exactly what was put in (a test of the fitting, not a
+//! golden value).
+
+use ecoroute::diagnosis::effects::EffectKind;
+use ecoroute::diagnosis::{diagnose, table, Adjusted};
+use ecoroute::io::{measured, route_csv};
+use ecoroute::sim::{simulate, SimOptions};
+use ecoroute::{presets, Route, Vehicle};
+
+fn vehicle(id: &str) -> Vehicle {
+    Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap()
+}
+
+fn cycle(name: &str) -> Route {
+    let p = format!("{}/routes/cycles/{name}.csv", env!("CARGO_MANIFEST_DIR"));
+    route_csv::parse(&p, &std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+/// The model's own trip on a cycle as a 10 Hz measured-trip CSV: speed
+/// interpolated linearly, the channel's power held over each step.
+fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> String {
+    let mut v = v.clone();
+    for &(e, x) in effects {
+        e.apply(&mut v, x);
+    }
+    let (t, s) = r.to_time_series();
+    let route = Route::from_cycle("model-trip", &t, &s, None).unwrap();
+    let res = simulate(&v, &route, &SimOptions::default()).unwrap();
+    let bev = v.engine.is_none();
+    let mut out = String::from(if bev { "time_s,speed_mps,battery_power_kw\n" } else { "time_s,speed_mps,fuel_power_kw\n" });
+    let end = *t.last().unwrap();
+    let mut k = 0usize;
+    let n = (end * 10.0).round() as usize;
+    for i in 0..=n {
+        let ti = i as f64 / 10.0;
+        while k + 1 < res.trace.len() && res.trace[k].time_s < ti {
+            k += 1;
+        }
+        let st = &res.trace[k];
+        let p = if bev { st.battery_terminal_w } else { st.fuel_w };
+        let j = t.partition_point(|&x| x <= ti).clamp(1, t.len() - 1);
+        let (t0, t1) = (t[j - 1], t[j]);
+        let sp = s[j - 1] + (s[j] - s[j - 1]) * ((ti - t0) / (t1 - t0)).clamp(0.0, 1.0);
+        out += &format!("{ti:.1},{sp:.4},{:.6}\n", p / 1000.0);
+    }
+    out
+}
+
+#[test]
+fn neutral_values_leave_the_model_as_it_is() {
+    let r = cycle("udds");
+    for id in ["i3-2014", "camry-2018", "camaro-phev"] {
+        let v = vehicle(id);
+        let base = simulate(&v, &r, &SimOptions { record_trace: false, ..Default::default() }).unwrap().summary;
+        for e in ecoroute::diagnosis::effects::candidates(&v) {
+            if e.is_post() {
+                continue;
+            }
+            let mut w = v.clone();
+            e.apply(&mut w, e.neutral(&v));
+            let s = simulate(&w, &r, &SimOptions { record_trace: false, ..Default::default() }).unwrap().summary;
+            assert_eq!(s.energy_kj, base.energy_kj, "{id}: {} at its neutral value changed the energy", e.name());
+        }
+    }
+}
+
+#[test]
+fn every_effect_moves_energy_the_physical_way() {
+    let r = cycle("udds");
+    // (effect, magnitude that must cost energy on UDDS)
+    let cases = [
+        (EffectKind::AccessoryPower, 1000.0),
+        (EffectKind::Mass, 200.0),
+        (EffectKind::AeroDrag, 1.3),
+        (EffectKind::Headwind, 5.0),
+        (EffectKind::RollingResistance, 1.3),
+        (EffectKind::RegenFraction, 0.2),
+        (EffectKind::MotorEfficiency, 1.5),
+        (EffectKind::DrivelineLoss, 2.0),
+        (EffectKind::BatteryResistance, 3.0),
+        (EffectKind::EngineEfficiency, 0.9),
+        (EffectKind::EngineFriction, 1.5),
+    ];
+    for id in ["i3-2014", "camry-2018"] {
+        let v = vehicle(id);
+        let base = simulate(&v, &r, &SimOptions { record_trace: false, ..Default::default() }).unwrap().summary.energy_kj;
+        for (e, x) in cases {
+            if !e.applies(&v) {
+                continue;
+            }
+            let mut w = v.clone();
+            e.apply(&mut w, x);
+            let s = simulate(&w, &r, &SimOptions { record_trace: false, ..Default::default() }).unwrap().summary.energy_kj;
+            assert!(s > base * 1.001, "{id}: {} = {x} gives {s:.0} kJ, not more than {base:.0} kJ", e.name());
+        }
+    }
+}
+
+#[test]
+fn the_model_as_its_own_measurement_needs_no_effect() {
+    for (id, c) in [("i3-2014", "udds"), ("camry-2018", "hwfet")] {
+        let v = vehicle(id);
+        let csv = model_trip_csv(&v, &cycle(c), &[]);
+        let trip = measured::parse("model-trip.csv", &csv).unwrap();
+        let d = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
+        assert!(d.gap_before_pct.abs() < 0.5, "{id}: gap {}", d.gap_before_pct);
+        assert_eq!(d.verdict, "none", "{id}: {} ({})", d.verdict, d.verdict_reason);
+    }
+}
+
+#[test]
+fn an_effect_put_into_the_model_is_found_with_its_magnitude() {
+    // (vehicle, cycle, effect, magnitude, relative tolerance on the magnitude)
+    let cases = [
+        ("i3-2014", "udds", EffectKind::AccessoryPower, 2000.0, 0.03),
+        ("i3-2014", "udds", EffectKind::Mass, 300.0, 0.10),
+        ("i3-2014", "udds", EffectKind::RegenFraction, 0.3, 0.05),
+        ("i3-2014", "hwfet", EffectKind::Headwind, 6.0, 0.05),
+        ("camry-2018", "udds", EffectKind::AccessoryPower, 2000.0, 0.03),
+        ("camry-2018", "hwfet", EffectKind::AeroDrag, 1.3, 0.05),
+    ];
+    for (id, c, e, x, tol) in cases {
+        let v = vehicle(id);
+        let csv = model_trip_csv(&v, &cycle(c), &[(e, x)]);
+        let trip = measured::parse("model-trip.csv", &csv).unwrap();
+        let d = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
+        assert_eq!(d.verdict, e.name(), "{id} {c}: {} ({})", d.verdict, d.verdict_reason);
+        let best = &d.effects[0];
+        let p = best.params.iter().find(|p| p.name == e.name()).unwrap();
+        assert!((p.magnitude - x).abs() <= tol * x.abs(), "{id} {c} {}: fitted {} vs {x}", e.name(), p.magnitude);
+        assert!(d.gap_after_pct.abs() < 0.25 * d.gap_before_pct.abs(), "{id} {c}: gap {} -> {}", d.gap_before_pct, d.gap_after_pct);
+        // Nothing in the report is NaN or infinite.
+        let json = serde_json::to_string(&d).unwrap();
+        assert!(!json.contains("null") || json.contains("\"mean_ambient_c\":null"), "unexpected null in {json:.300}");
+    }
+}
+
+#[test]
+fn the_json_report_has_the_documented_keys() {
+    let v = vehicle("i3-2014");
+    let csv = model_trip_csv(&v, &cycle("udds"), &[(EffectKind::AccessoryPower, 1500.0)]);
+    let trip = measured::parse("model-trip.csv", &csv).unwrap();
+    let d = diagnose(&Adjusted::new(&v), &trip, Some(&trip)).unwrap();
+    let j: serde_json::Value = serde_json::to_value(&d).unwrap();
+    for k in ["measured_kj", "simulated_kj", "gap_before_pct", "gap_after_pct", "verdict", "where", "effects"] {
+        assert!(j.get(k).is_some(), "missing {k}");
+    }
+    for w in j["where"].as_array().unwrap() {
+        assert!(w.get("regime").is_some() && w.get("gap_share_pct").is_some());
+    }
+    for e in j["effects"].as_array().unwrap() {
+        for k in ["name", "magnitude", "unit", "explained_pct", "heldout_gap_after_pct"] {
+            assert!(e.get(k).is_some(), "effect missing {k}");
+        }
+    }
+    // Each group's shares add up to the whole gap.
+    for g in ["regime", "speed", "acceleration", "grade", "distance"] {
+        let sum: f64 = d.where_.iter().filter(|s| s.group == g).map(|s| s.gap_share_pct).sum();
+        assert!((sum - 100.0).abs() < 1e-6, "{g}: shares add to {sum}");
+    }
+    // Validating on the same trip carries the effect over exactly.
+    let val = d.validation.unwrap();
+    assert!(val.gap_after_pct.abs() < 1.0, "{val:?}");
+}
+
+#[test]
+fn a_trip_without_the_vehicles_energy_channel_is_refused_clearly() {
+    let v = vehicle("i3-2014");
+    let csv = "time_s,speed_mps,fuel_rate_gps\n0,0,0.1\n1,1,0.2\n2,2,0.3\n";
+    let trip = measured::parse("fuel-only.csv", csv).unwrap();
+    let e = diagnose(&Adjusted::new(&v), &trip, None).unwrap_err().to_string();
+    assert!(e.contains("fuel-only.csv") && e.contains("battery"), "{e}");
+    let short = "time_s,speed_mps,battery_power_kw\n0,0,1\n1,1,2\n2,2,3\n";
+    let trip = measured::parse("short.csv", short).unwrap();
+    let e = diagnose(&Adjusted::new(&v), &trip, None).unwrap_err().to_string();
+    assert!(e.contains("short.csv") && e.contains("at least"), "{e}");
+}
+
+#[test]
+fn component_tables_parse_and_name_bad_lines() {
+    let mut resolve = |name: &str| -> ecoroute::Result<Route> { Ok(cycle(name)) };
+    let text = "# x\nroute,quantity,measured_kwh\nudds,inertia_propel,0.9\nhwfet,banana,1\n";
+    let (routes, rows) = table::parse_table("t.csv", text, &mut resolve).unwrap();
+    let v = vehicle("leaf-2013");
+    let e = table::TableData::new("t.csv", &v, routes, rows).err().unwrap().to_string();
+    assert!(e.contains("t.csv: line 4") && e.contains("banana"), "{e}");
+    let e = table::parse_table("t.csv", "route,quantity,measured\nudds,inertia_propel,abc\n", &mut resolve).unwrap_err().to_string();
+    assert!(e.contains("line 2") && e.contains("abc"), "{e}");
+    assert!(table::looks_like_table("# c\nroute,quantity,measured_kwh\n"));
+    assert!(!table::looks_like_table("time_s,speed_mps\n"));
+}
