@@ -169,8 +169,11 @@ fn the_json_report_has_the_documented_keys() {
 #[test]
 fn a_trip_without_the_vehicles_energy_channel_is_refused_clearly() {
     let v = vehicle("i3-2014");
-    let csv = "time_s,speed_mps,fuel_rate_gps\n0,0,0.1\n1,1,0.2\n2,2,0.3\n";
-    let trip = measured::parse("fuel-only.csv", csv).unwrap();
+    let mut csv = String::from("time_s,speed_mps,fuel_rate_gps\n");
+    for k in 0..200 {
+        csv += &format!("{k},{},0.5\n", (k % 20) as f64 * 0.5);
+    }
+    let trip = measured::parse("fuel-only.csv", &csv).unwrap();
     let e = diagnose(&Adjusted::new(&v), &trip, None).unwrap_err().to_string();
     assert!(e.contains("fuel-only.csv") && e.contains("battery"), "{e}");
     let short = "time_s,speed_mps,battery_power_kw\n0,0,1\n1,1,2\n2,2,3\n";

@@ -2,12 +2,26 @@
 // The same encoding is kept in localStorage. Decoding is bounded (2 MB after
 // inflating, read in chunks), version checked and every field validated here;
 // the model then validates the values themselves (profiles, nodes, vehicle).
+//
+// Optional parts (v1 stays: links without them open as before):
+// - `dg`: the diagnosis of a measured trip. It is diagnosed for the link's
+//   vehicle (`veh`, the page has one vehicle selection), so it carries no
+//   vehicle of its own. `dg.m` is the measured trip as the model's 1 Hz
+//   compact copy (`{f: file, n: name, s: speed cm/s, g: grade 0.01 %,
+//   b: battery 10 W, u: fuel 10 W}`, each delta-encoded as packNodes does;
+//   `b`/`u` left out when not measured) or, for a component table, its text
+//   (`{f, x}`). `dg.c` / `dg.v`: the calibration / validation trips, compact
+//   the same way (the page leaves them out when the link would exceed 16 KB).
+// - `vw: 'd'`: the link opens on the diagnosis view.
 
 export const PREFIX = 'v1.';
 const MAX_INFLATED = 2 * 1024 * 1024;
 const MAX_FRAGMENT = 4 * 1024 * 1024;
 const MAX_ROUTES = 50;
 const MAX_NODES = 2_000_000;
+const MAX_SAMPLES = 86_400; // a compact trip: a day of 1 Hz driving (as the model's MAX_COMPACT_SAMPLES)
+const MAX_TABLE = 200_000; // characters of a component table
+const MAX_SAMPLE_VALUE = 1e9;
 
 // ---- node quantisation (the page uses quantised nodes for uploads, so a link reproduces them exactly) ----
 
@@ -66,6 +80,81 @@ function unpackNodes(p, where) {
   return nodes;
 }
 
+// ---- compact trips (the diagnosis' 1 Hz copy, integers from the model) ----
+
+function deltas(a) {
+  const out = new Array(a.length);
+  let p = 0;
+  for (let k = 0; k < a.length; k++) { out[k] = a[k] - p; p = a[k]; }
+  return out;
+}
+
+function undelta(a, where) {
+  const out = new Array(a.length);
+  let v = 0;
+  for (let k = 0; k < a.length; k++) {
+    v += a[k];
+    if (Math.abs(v) > MAX_SAMPLE_VALUE) fail(`${where}[${k}]: the value is out of range`);
+    out[k] = v;
+  }
+  return out;
+}
+
+/** `{file, compact: {name, speed_cmps, grade_cpct, battery_dw, fuel_dw}}` -> wire. */
+function packTrip(t) {
+  const c = t.compact;
+  const w = { f: t.file, n: c.name, s: deltas(c.speed_cmps), g: deltas(c.grade_cpct) };
+  if (c.battery_dw.length) w.b = deltas(c.battery_dw);
+  if (c.fuel_dw.length) w.u = deltas(c.fuel_dw);
+  return w;
+}
+
+function unpackTrip(p, where) {
+  if (!isObj(p)) fail(`${where}: expected an object`);
+  onlyKeys(p, ['f', 'n', 's', 'g', 'b', 'u'], where);
+  const file = str(p.f, `${where}.file`, 255);
+  const name = str(p.n, `${where}.name`, 500);
+  const cols = {};
+  for (const [k, key] of [['s', 'speed_cmps'], ['g', 'grade_cpct'], ['b', 'battery_dw'], ['u', 'fuel_dw']]) {
+    const a = p[k] === undefined && (k === 'b' || k === 'u') ? [] : p[k];
+    intArray(a, `${where}.${key}`);
+    cols[key] = undelta(a, `${where}.${key}`);
+  }
+  const n = cols.speed_cmps.length;
+  if (n < 3 || n > MAX_SAMPLES) fail(`${where}.speed_cmps: expected 3 to ${MAX_SAMPLES} samples, got ${n}`);
+  for (const key of ['grade_cpct', 'battery_dw', 'fuel_dw']) {
+    const m = cols[key].length;
+    if (m !== n && !(m === 0 && key !== 'grade_cpct')) fail(`${where}.${key}: ${m} values for ${n} samples`);
+  }
+  if (!cols.battery_dw.length && !cols.fuel_dw.length) fail(`${where}: no energy channel (battery_dw or fuel_dw)`);
+  return { file, compact: { name, ...cols } };
+}
+
+/** The diagnosis part: `{measured: {kind: 'trip', file, compact} | {kind: 'table', file, text}, calibrate?, validate?}`. */
+function packDiagnosis(d) {
+  const w = { m: d.measured.kind === 'table' ? { f: d.measured.file, x: d.measured.text } : packTrip(d.measured) };
+  if (d.calibrate) w.c = packTrip(d.calibrate);
+  if (d.validate) w.v = packTrip(d.validate);
+  return w;
+}
+
+function unpackDiagnosis(w) {
+  if (!isObj(w)) fail('diagnosis: expected an object');
+  onlyKeys(w, ['m', 'c', 'v'], 'diagnosis');
+  if (!isObj(w.m)) fail('diagnosis.measured: expected an object');
+  let measured;
+  if ('x' in w.m) {
+    onlyKeys(w.m, ['f', 'x'], 'diagnosis.measured');
+    measured = { kind: 'table', file: str(w.m.f, 'diagnosis.measured.file', 255), text: str(w.m.x, 'diagnosis.measured.text', MAX_TABLE) };
+  } else {
+    measured = { kind: 'trip', ...unpackTrip(w.m, 'diagnosis.measured') };
+  }
+  const out = { measured };
+  if (w.c !== undefined) out.calibrate = unpackTrip(w.c, 'diagnosis.calibrate');
+  if (w.v !== undefined) out.validate = unpackTrip(w.v, 'diagnosis.validate');
+  return out;
+}
+
 // ---- validation helpers ----
 
 function fail(msg) { throw new Error(`This link is not valid: ${msg}.`); }
@@ -92,10 +181,11 @@ function onlyKeys(o, keys, where) {
 
 /**
  * `state` = {routes: [{name, kind: 'drawn'|'bundled'|'uploaded', profile?, file?, nodes}],
- *   vehicle: {preset, overrides} | {custom: spec}, weight, objective, soc, chargeBalance, units}
+ *   vehicle: {preset, overrides} | {custom: spec}, weight, objective, soc, chargeBalance, units,
+ *   diagnosis?: see packDiagnosis, view?: 'compare'|'diagnose'}
  */
 export function toWire(state) {
-  return {
+  const w = {
     r: state.routes.map((r) => {
       if (r.kind === 'drawn') {
         const p = r.profile;
@@ -114,12 +204,15 @@ export function toWire(state) {
     cb: state.chargeBalance,
     u: state.units,
   };
+  if (state.diagnosis) w.dg = packDiagnosis(state.diagnosis);
+  if (state.view === 'diagnose') w.vw = 'd';
+  return w;
 }
 
 /** Validates a wire object; returns the comparison with drawn/bundled routes still to be built. */
 export function fromWire(w) {
   if (!isObj(w)) fail('expected an object');
-  onlyKeys(w, ['r', 'veh', 'w', 'o', 's', 'cb', 'u'], 'comparison');
+  onlyKeys(w, ['r', 'veh', 'w', 'o', 's', 'cb', 'u', 'dg', 'vw'], 'comparison');
   if (!Array.isArray(w.r)) fail('routes: expected a list');
   if (w.r.length > MAX_ROUTES) fail(`routes: at most ${MAX_ROUTES}, got ${w.r.length}`);
   const routes = w.r.map((r, i) => {
@@ -171,7 +264,9 @@ export function fromWire(w) {
   if (w.cb !== undefined && typeof w.cb !== 'boolean') fail('charge balance: expected true or false');
   const units = w.u === undefined ? 'metric' : w.u;
   if (!['metric', 'us'].includes(units)) fail('units: expected metric or us');
-  return { routes, vehicle, weight, objective: w.o, soc, chargeBalance: !!w.cb, units };
+  const diagnosis = w.dg === undefined ? null : unpackDiagnosis(w.dg);
+  if (w.vw !== undefined && w.vw !== 'd') fail('view: expected d');
+  return { routes, vehicle, weight, objective: w.o, soc, chargeBalance: !!w.cb, units, diagnosis, view: w.vw === 'd' ? 'diagnose' : 'compare' };
 }
 
 // ---- bytes ----

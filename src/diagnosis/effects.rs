@@ -152,7 +152,9 @@ impl EffectKind {
             EffectKind::Headwind => (-15.0, 15.0),
             EffectKind::RollingResistance => (0.5, 2.5),
             EffectKind::RegenFraction => (0.0, 1.0),
-            EffectKind::MotorEfficiency => (0.1, 3.0),
+            // A modern PMSM at part load can lose a tenth of what the scaled standard
+            // coefficients give (their speed losses, Eq 3-38, dominate at high rotor speed).
+            EffectKind::MotorEfficiency => (0.02, 3.0),
             EffectKind::DrivelineLoss => (0.0, 5.0),
             EffectKind::BatteryResistance => (0.3, 6.0),
             EffectKind::ColdStart => (0.0, 0.5 * fuel_kj.max(0.0)),

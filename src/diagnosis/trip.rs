@@ -24,10 +24,13 @@ pub const N_FOLDS: usize = 3;
 /// Grade from elevation: least-squares slope over this distance, m (the TU
 /// Munich elevation steps in whole metres).
 pub const GRADE_WINDOW_M: f64 = 150.0;
-/// Spread of a window's measured − model energy: this share of the window's
-/// energy plus a floor of FLOOR_SIGMA × the mean window energy (weights of
-/// the fit, 1/variance).
-pub const RELATIVE_SIGMA: f64 = 0.1;
+/// Spread of a window's measured − model energy, for the fit's weights
+/// (1/variance): RELATIVE_SIGMA × the window's energy plus a floor of
+/// FLOOR_SIGMA × the mean window energy. Relative weighting (0.1) was tried
+/// and rejected: it favours the low-power windows so much that calibrations
+/// left 8–19 % of the net energy unmatched on the TU Munich trips and the
+/// synthetic check got worse; the windows are weighted equally.
+pub const RELATIVE_SIGMA: f64 = 0.0;
 pub const FLOOR_SIGMA: f64 = 0.1;
 /// Speeds below this are standstill (sensor noise at rest), m/s.
 pub const STANDSTILL_MPS: f64 = 0.1;
@@ -210,9 +213,6 @@ impl TripData {
         }
         let measured_j: Vec<f64> = edges_s.windows(2).map(|w| interp(&t, &cum_j, w[1]) - interp(&t, &cum_j, w[0])).collect();
         let fold = (0..measured_j.len()).map(|w| (w / BLOCK_WINDOWS) % N_FOLDS).collect();
-        // A window's energy can differ from the model's by a share of itself
-        // (timing, lag, the model's own structure: RELATIVE_SIGMA) and by a
-        // floor (FLOOR_SIGMA of the mean window energy), as independent parts.
         let mean_abs = measured_j.iter().map(|e: &f64| e.abs()).sum::<f64>() / measured_j.len() as f64;
         let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
         let weight = measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect();

@@ -256,12 +256,19 @@ pub const LOCKUP_MIN_RPM: f64 = 900.0;
 /// upshift speed (minus hysteresis for the gear engaged) with enough torque reserve.
 /// `t_turbine_req(g)`: the turbine torque gear `g` (0-based) would need; `w_turbine(g)`: its turbine speed.
 pub fn choose_gear(engine: &Engine, n_gears: usize, current: usize, w_turbine: &dyn Fn(usize) -> f64, t_turbine_req: &dyn Fn(usize) -> f64) -> usize {
+    // The lowest gear below the red line is always acceptable (most wheel
+    // torque); a higher one replaces it when its speed and torque reserve allow.
+    // (Starting from 1st regardless let a full-throttle demand at 70 mph fall
+    // back to 1st gear at the red line, where the car then stayed.)
     let mut best = 0;
+    let mut base: Option<usize> = None;
     for g in 0..n_gears {
         let w = w_turbine(g);
         if rpm(w) > 0.95 * engine.max_rpm {
             continue;
         }
+        let first_allowed = base.is_none();
+        base.get_or_insert(g);
         let t = t_turbine_req(g);
         let wot = engine.t_wot(w.max(rad_s(engine.idle_rpm)));
         let load = (t / wot).clamp(0.0, 1.0);
@@ -269,7 +276,7 @@ pub fn choose_gear(engine: &Engine, n_gears: usize, current: usize, w_turbine: &
         if g <= current {
             n_up -= SHIFT_HYSTERESIS_RPM;
         }
-        if g == 0 || (rpm(w) >= n_up && t <= SHIFT_TORQUE_RESERVE * wot) {
+        if first_allowed || (rpm(w) >= n_up && t <= SHIFT_TORQUE_RESERVE * wot) {
             best = g;
         }
     }
