@@ -105,9 +105,27 @@ fn ranking(c: &mut Criterion) {
     g.finish();
 }
 
+/// One diagnosis of a measured trip: a synthetic i3 UDDS trip (10 Hz, a
+/// 2.5 kW heater injected), parsed, prepared and diagnosed (about 1800
+/// model runs of the 1370 s trip); and the preparation alone.
+fn diagnosis(c: &mut Criterion) {
+    use ecoroute::diagnosis::{diagnose, Adjusted, TripData};
+    use ecoroute::synth::{self, Injection, Noise, SynthCar, Target};
+    let spec = ecoroute::presets::preset("i3-2014").unwrap();
+    let v = Vehicle::from_spec(&spec).unwrap();
+    let t = synth::generate(&SynthCar::from_spec(&spec).unwrap(), &Target::from_route(&route("routes/cycles/udds.csv")), Injection::AccessoryPower { watts: 2500.0 }, Noise { level: 1.0 }, 3);
+    let trip = ecoroute::io::measured::parse("udds.csv", &t.csv).unwrap();
+    let mut g = c.benchmark_group("diagnosis");
+    g.sample_size(10);
+    g.bench_function("parse_10hz_trip", |b| b.iter(|| ecoroute::io::measured::parse("udds.csv", black_box(&t.csv)).unwrap()));
+    g.bench_function("prepare_trip", |b| b.iter(|| TripData::new(black_box(&trip), &v).unwrap()));
+    g.bench_function("diagnose_udds_trip", |b| b.iter(|| diagnose(&Adjusted::new(&v), black_box(&trip), None).unwrap()));
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(500));
-    targets = cycles, long_and_scaling, ranking
+    targets = cycles, long_and_scaling, ranking, diagnosis
 }
 criterion_main!(benches);

@@ -127,19 +127,24 @@ fn main() {
             cals.push((c, adj));
         }
         writeln!(out, "\nTrips with HVAC, diagnosed with the vehicle calibrated on each summer trip; the logged heating + A/C power (never an input) is the ground truth (target: `accessory_power` within 25 %):\n").unwrap();
-        writeln!(out, "| trip | logged HVAC kW | calibrated on | gap | verdict | accessory_power fitted kW | error |\n|---|---|---|---|---|---|---|").unwrap();
+        writeln!(out, "| trip | logged HVAC kW | calibrated on | gap | verdict | accessory_power fitted kW | error | best model with accessory_power |\n|---|---|---|---|---|---|---|---|").unwrap();
         for t in hvac {
             let truth = logged_hvac_kw(&path(t));
             for (c, adj) in &cals {
                 let d = diagnosis::diagnose(adj, &trip(&path(t)), None).unwrap();
                 let fitted = effect_of(&d, "accessory_power").map(|w| w / 1000.0);
+                let alt = d.effects.iter().find(|e| e.params.iter().any(|p| p.name == "accessory_power")).map(|e| {
+                    let w = e.params.iter().find(|p| p.name == "accessory_power").map_or(0.0, |p| p.magnitude) / 1000.0;
+                    format!("{}: {w:.2} kW ({:+.0} %)", e.name, 100.0 * (w - truth) / truth)
+                });
                 writeln!(
                     out,
-                    "| {t} | {truth:.2} | {c} | {:+.1} % | {} | {} | {} |",
+                    "| {t} | {truth:.2} | {c} | {:+.1} % | {} | {} | {} | {} |",
                     d.gap_before_pct,
                     if d.verdict_effects.len() > 1 { format!("{} ({})", d.verdict, d.verdict_effects.join("+")) } else { d.verdict.clone() },
                     fitted.map_or("–".into(), |f| format!("{f:.2}")),
-                    fitted.map_or("–".into(), |f| format!("{:+.0} %", 100.0 * (f - truth) / truth))
+                    fitted.map_or("–".into(), |f| format!("{:+.0} %", 100.0 * (f - truth) / truth)),
+                    alt.unwrap_or_else(|| "–".into())
                 )
                 .unwrap();
             }
@@ -181,9 +186,9 @@ fn main() {
         let data = table::TableData::new(f, &v, routes, rows).unwrap();
         let d = table::diagnose_table(f, &Adjusted::new(&v), &data);
         writeln!(out, "### {id} ({f})\n\nverdict: **{}** — {}\n", d.verdict, d.verdict_reason).unwrap();
-        writeln!(out, "| route | quantity | measured kWh | model kWh | gap | corrected kWh | gap after |\n|---|---|---|---|---|---|---|").unwrap();
+        writeln!(out, "| route | quantity | unit | measured | model | gap | corrected | gap after |\n|---|---|---|---|---|---|---|---|").unwrap();
         for row in &d.rows {
-            writeln!(out, "| {} | {} | {:.3} | {:.3} | {:+.1} % | {:.3} | {:+.1} % |", row.route, row.quantity, row.measured_kwh, row.simulated_kwh, row.gap_pct, row.corrected_kwh, row.gap_after_pct).unwrap();
+            writeln!(out, "| {} | {} | {} | {:.3} | {:.3} | {:+.1} % | {:.3} | {:+.1} % |", row.route, row.quantity, row.unit, row.measured, row.simulated, row.gap_pct, row.corrected, row.gap_after_pct).unwrap();
         }
         writeln!(out, "\n| candidate | magnitude | held-out improvement | gap after |\n|---|---|---|---|").unwrap();
         for e in d.effects.iter().take(5) {

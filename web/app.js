@@ -1,12 +1,13 @@
 // ecoroute page: state, model calls, rendering. JS draws, Rust computes: every
 // number shown comes from the model (evaluate / rank / parse_route /
-// route_from_profile); this file only converts units for display.
+// route_from_profile / diagnose); this file only converts units for display.
 
 import init, * as ecoModule from './pkg/ecoroute.js';
 import { el, svg, clear, $, UNITS, num, duration, download, COLORS } from './dom.js';
 import { lineChart, stackedBars } from './chart.js';
-import { encode, decode, quantiseNodes, PREFIX } from './share.js';
+import { encode, decode, quantiseNodes, withinCap, PREFIX } from './share.js';
 import { Editor } from './editor.js';
+import { DiagnosisView } from './diagnose.js';
 
 const STORE_KEY = 'ecoroute.state';
 const LINK_LIMIT = 16 * 1024;
@@ -20,7 +21,7 @@ let presetList = [];
 let uidCounter = 0;
 
 /** The comparison. Routes carry their nodes; `vehicle` is {preset, overrides} or {custom}. */
-const state = { routes: [], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric' };
+const state = { routes: [], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', view: 'compare' };
 let spec = null; // the effective vehicle spec
 let result = null; // last evaluate response
 let ranking = null;
@@ -384,6 +385,17 @@ const editor = new Editor($('#editor-panel'), {
   close() { $('#draw-open').focus(); },
 });
 
+// ---------------------------------------------------------------- the diagnosis view
+
+const diagView = new DiagnosisView({
+  call: (name, ...args) => call(name, ...args),
+  spec: () => spec,
+  vehicleName: () => (spec ? spec.name : ''),
+  showError, clearError,
+  persist: () => persistSoon(),
+  units: () => U(),
+});
+
 // ---------------------------------------------------------------- evaluation and results
 
 function request(routes = state.routes, vehicle = spec) {
@@ -394,6 +406,7 @@ function request(routes = state.routes, vehicle = spec) {
 }
 
 function recompute() {
+  diagView.vehicleChanged();
   if (!state.routes.length) {
     result = null; ranking = null;
     renderResults();
@@ -524,8 +537,10 @@ function renderResults() {
 
 // ---------------------------------------------------------------- share link and storage
 
-function stored() {
-  return { routes: state.routes, vehicle: state.vehicle, weight: state.weight, objective: state.objective, soc: state.soc, chargeBalance: state.chargeBalance, units: state.units };
+/** `diag`: what of the diagnosis goes in: 'full' (with calibration/validation trips), 'trip' or 'none'. */
+function stored(diag = 'full') {
+  return { routes: state.routes, vehicle: state.vehicle, weight: state.weight, objective: state.objective, soc: state.soc, chargeBalance: state.chargeBalance, units: state.units,
+    diagnosis: diag === 'none' ? null : diagView.shareable({ extras: diag === 'full' }), view: state.view };
 }
 
 let shareSeq = 0;
@@ -536,23 +551,52 @@ function persistSoon() { clearTimeout(persistTimer); persistTimer = setTimeout(p
 async function persist() {
   clearTimeout(persistTimer);
   const seq = ++shareSeq;
-  let frag = await encode(stored());
+  // A diagnosis that would make the link too long goes into it in part (without
+  // the calibration / validation trips) or not at all; localStorage keeps all of it.
+  const hasDiag = !!diagView.shareable();
+  let level = 'full';
+  let frag = await encode(stored('full'));
+  const fullLen = linkFor(frag).length;
   let url = linkFor(frag);
+  const sh = diagView.shareable();
+  if (url.length > LINK_LIMIT && sh && (sh.calibrate || sh.validate)) {
+    level = 'trip'; frag = await encode(stored(level)); url = linkFor(frag);
+  }
+  if (url.length > LINK_LIMIT && hasDiag) {
+    level = 'none'; frag = await encode(stored(level)); url = linkFor(frag);
+  }
+  if (seq !== shareSeq) return;
   if (url.length > LINK_LIMIT) {
-    const fitted = await fitLink(url.length);
+    const fitted = await fitLink(url.length, level);
     if (seq !== shareSeq) return;
     if (fitted) { frag = fitted; url = linkFor(frag); }
   }
+  // What this browser keeps: all of the diagnosis, as long as it stays within the 2 MB a reload reads.
+  const keep = ['full', 'trip', 'none'].find((l) => l === 'none' || withinCap(stored(l)));
+  const local = keep === level ? frag : await encode(stored(keep));
   if (seq !== shareSeq) return;
   $('#share-url').value = url;
   $('#share-info').textContent = `${url.length.toLocaleString('en-US')} characters.`;
-  try { localStorage.setItem(STORE_KEY, frag); } catch { /* storage full or disabled: the link still works */ }
+  diagView.setLinkInfo(diagLinkInfo(hasDiag, level, url.length, fullLen, keep));
+  try { localStorage.setItem(STORE_KEY, local); } catch { /* storage full or disabled: the link still works */ }
+}
+
+function diagLinkInfo(hasDiag, level, len, fullLen, keep) {
+  if (!hasDiag) return '';
+  const n = (v) => v.toLocaleString('en-US');
+  const sh = diagView.shareable();
+  const kept = keep === 'full' ? ' (this browser keeps it for a reload)' : keep === 'trip' ? ' (this browser keeps the measured trip for a reload)' : ' (it is too long for this browser to keep for a reload, too)';
+  if (level === 'none') return `This diagnosis is not in the share link: with its 1 Hz trip the link would be ${n(fullLen)} characters, more than the 16 KB a link may have. Share the file instead${kept}.`;
+  const what = sh.measured.kind === 'table' ? 'the component table’s text' : 'this trip as a 1 Hz copy (speed, grade and measured power per second)';
+  if (level === 'trip') return `The share link (${n(len)} characters) carries ${what}, but not the calibration and validation trips: with them it would be ${n(fullLen)} characters, more than 16 KB. Share those files themselves.`;
+  const extras = [sh.calibrate && 'the calibration trip', sh.validate && 'the validation trip'].filter(Boolean);
+  return `The share link (${n(len)} characters) carries ${what}${extras.length ? ` and ${extras.join(' and ')}, as 1 Hz copies too` : ''}; opened elsewhere, the diagnosis is recomputed from it.`;
 }
 
 function linkFor(frag) { return location.origin + location.pathname + '#' + frag; }
 
 /** Simplifies uploaded routes (every k-th node plus stops) until the link fits; tells the user. */
-async function fitLink(len0) {
+async function fitLink(len0, level) {
   const ups = state.routes.filter((r) => r.kind === 'uploaded').sort((a, b) => b.nodes.length - a.nodes.length);
   if (!ups.length) {
     showNotice(`The link is ${len0.toLocaleString('en-US')} characters, more than the 16 KB a link may have, and no uploaded route can be simplified (drawn and bundled routes are already short). Remove routes to share this comparison.`);
@@ -561,7 +605,7 @@ async function fitLink(len0) {
   const original = new Map(ups.map((r) => [r, { nodes: r.nodes, distance_m: r.distance_m, time_s: r.time_s }]));
   for (let k = 2; k <= 4096; k = Math.ceil(k * 1.5)) {
     for (const r of ups) r.nodes = call('simplify_route', { name: r.name, nodes: original.get(r).nodes }, k).nodes;
-    const frag = await encode(stored());
+    const frag = await encode(stored(level));
     if (linkFor(frag).length <= LINK_LIMIT) {
       const u = U();
       const msgs = [];
@@ -604,7 +648,7 @@ async function build(comp) {
 }
 
 /** Replaces the comparison with a decoded one, only if all of it is valid. */
-async function applyComparison(comp, what) {
+async function applyComparison(comp, what, source = 'link') {
   let built, res;
   const saved = { soc: state.soc, weight: state.weight, objective: state.objective, chargeBalance: state.chargeBalance };
   try {
@@ -623,7 +667,18 @@ async function applyComparison(comp, what) {
   result = res || null;
   ranking = res ? res.ranking : null;
   renderAll();
+  setView(comp.view || 'compare', false);
+  await diagView.load(comp.diagnosis || null, source, what);
   persist();
+}
+
+// ---------------------------------------------------------------- views
+
+function setView(view, save = true) {
+  state.view = view === 'diagnose' ? 'diagnose' : 'compare';
+  $('#main').dataset.view = state.view;
+  for (const b of document.querySelectorAll('.tabs [data-view]')) b.setAttribute('aria-pressed', String(b.dataset.view === state.view));
+  if (save) persist();
 }
 
 function renderAll() {
@@ -635,10 +690,10 @@ function renderAll() {
   renderResults();
 }
 
-async function openFragment(frag, what = 'This link') {
+async function openFragment(frag, what = 'This link', source = 'link') {
   try {
     const comp = await decode(frag);
-    await applyComparison(comp, what);
+    await applyComparison(comp, what, source);
     return true;
   } catch (e) {
     showError(e.message.startsWith('This link') || e.message.includes('could not be opened') ? e.message : `${what} could not be opened: ${e.message}`);
@@ -750,7 +805,7 @@ function moveSlide(d) { const n = Math.min(slides.length - 1, Math.max(0, slideA
 // ---------------------------------------------------------------- wiring
 
 function wire() {
-  $('#units').addEventListener('change', (e) => { state.units = e.target.value; renderRoutes(); renderResults(); if (editor.profile) editor.render(); persist(); });
+  $('#units').addEventListener('change', (e) => { state.units = e.target.value; renderRoutes(); renderResults(); diagView.render(); if (editor.profile) editor.render(); persist(); });
   const slider = $('#weight');
   slider.addEventListener('input', () => { state.weight = Number(slider.value); rerank(); });
   $('#objective').addEventListener('change', (e) => { state.objective = e.target.value; rerank(); });
@@ -804,6 +859,7 @@ function wire() {
   });
   $('#cb-input').addEventListener('change', (e) => { state.chargeBalance = e.target.checked; recompute(); });
   $('#share-link').addEventListener('click', copyLink);
+  for (const b of document.querySelectorAll('.tabs [data-view]')) b.addEventListener('click', () => { clearError(); setView(b.dataset.view); });
   $('#event-prev').addEventListener('click', () => moveSlide(-1));
   $('#event-next').addEventListener('click', () => moveSlide(1));
   $('#event-exit').addEventListener('click', exitEvent);
@@ -820,6 +876,11 @@ async function route() {
   const h = decodeURIComponent(location.hash.slice(1));
   if (h === 'event' || h.startsWith('event.')) { await enterEvent(h.startsWith('event.') ? h.slice(6) : null); return; }
   if (!$('#event').hidden) exitEvent();
+  if (h === 'diagnose' || h === 'compare') {
+    setView(h);
+    history.replaceState(null, '', location.pathname + location.search);
+    return;
+  }
   if (/^v\d+\./.test(h) || h.startsWith('v')) {
     clearError();
     await openFragment(h);
@@ -850,7 +911,7 @@ async function main() {
   Object.assign(state, structuredClone({ ...DEFAULT, routes: [] }));
   const saved = (() => { try { return localStorage.getItem(STORE_KEY); } catch { return null; } })();
   let ok = false;
-  if (saved && saved.startsWith(PREFIX)) ok = await openFragment(saved, 'The comparison saved in this browser');
+  if (saved && saved.startsWith(PREFIX)) ok = await openFragment(saved, 'The comparison saved in this browser', 'storage');
   if (!ok) {
     try { await applyComparison(structuredClone(DEFAULT), 'The default comparison'); } catch (e) { showError(e.message); renderAll(); }
   }

@@ -317,6 +317,11 @@ async function inflateLimited(bytes, limit) {
   return out;
 }
 
+/** Whether a comparison inflates to at most the 2 MB a link or the saved state may have. */
+export function withinCap(state) {
+  return new TextEncoder().encode(JSON.stringify(toWire(state))).length <= MAX_INFLATED;
+}
+
 /** The fragment text (without `#`) for a comparison. */
 export async function encode(state) {
   return PREFIX + b64urlEncode(await deflate(JSON.stringify(toWire(state))));

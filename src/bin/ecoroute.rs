@@ -360,9 +360,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
             say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
         } else {
             say!("{} on {}: {} values, {} folds", v.name, path, d.rows.len(), d.n_folds);
-            say!("  {:<10} {:<20} {:>10} {:>10} {:>8} {:>10} {:>8}", "route", "quantity", "measured", "model", "gap %", "corrected", "gap %");
+            say!("  {:<24} {:<20} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8}", "route", "quantity", "unit", "measured", "model", "gap %", "corrected", "gap %");
             for r in &d.rows {
-                say!("  {:<10} {:<20} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route, r.quantity, r.measured_kwh, r.simulated_kwh, r.gap_pct, r.corrected_kwh, r.gap_after_pct);
+                say!("  {:<24} {:<20} {:>9} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route.chars().take(24).collect::<String>(), r.quantity, r.unit, r.measured, r.simulated, r.gap_pct, r.corrected, r.gap_after_pct);
             }
             print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
         }

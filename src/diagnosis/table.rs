@@ -154,9 +154,11 @@ impl Observer for TableData {
 pub struct RowReport {
     pub route: String,
     pub quantity: String,
-    pub measured_kwh: f64,
-    pub simulated_kwh: f64,
-    pub corrected_kwh: f64,
+    /// Unit of the three values: kWh, or L/100 km for `fuel_l_per_100km`.
+    pub unit: String,
+    pub measured: f64,
+    pub simulated: f64,
+    pub corrected: f64,
     pub gap_pct: f64,
     pub gap_after_pct: f64,
 }
@@ -184,7 +186,12 @@ pub fn diagnose_table(file: &str, adj: &Adjusted, data: &TableData) -> TableDiag
     let sel = select(data, adj, fuel_kj);
     let reports = effect_reports(&sel, data);
     let corrected = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].full_sim.clone());
-    let to_kwh = |r: &RowMeasurement, j: f64| if r.quantity == "fuel_l_per_100km" { j / 3.6e6 } else { j / 3.6e6 };
+    // Back to the quantity's unit: kWh, or L/100 km (the inverse of `measured_j`).
+    let l100_per_j = |r: &RowMeasurement| -> f64 {
+        let one = measured_j(&adj.vehicle, &data.routes[r.route], &r.quantity, 1.0).unwrap_or(f64::NAN);
+        1.0 / one
+    };
+    let to_unit = |r: &RowMeasurement, j: f64| if r.quantity == "fuel_l_per_100km" { j * l100_per_j(r) } else { j / 3.6e6 };
     let rows: Vec<RowReport> = data
         .rows
         .iter()
@@ -192,9 +199,10 @@ pub fn diagnose_table(file: &str, adj: &Adjusted, data: &TableData) -> TableDiag
         .map(|(i, r)| RowReport {
             route: data.routes[r.route].name.clone(),
             quantity: r.quantity.clone(),
-            measured_kwh: to_kwh(r, data.measured[i]),
-            simulated_kwh: to_kwh(r, sel.baseline.full_sim[i]),
-            corrected_kwh: to_kwh(r, corrected[i]),
+            unit: if r.quantity == "fuel_l_per_100km" { "L/100 km".into() } else { "kWh".into() },
+            measured: to_unit(r, data.measured[i]),
+            simulated: to_unit(r, sel.baseline.full_sim[i]),
+            corrected: to_unit(r, corrected[i]),
             gap_pct: gap_pct(data.measured[i], sel.baseline.full_sim[i]),
             gap_after_pct: gap_pct(data.measured[i], corrected[i]),
         })

@@ -2,6 +2,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import zlib from 'node:zlib';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -397,6 +398,284 @@ test('a panic inside the model becomes a message, and a fresh module instance wo
   assert.equal(r.freshPanic, null);
   // The page itself still works after the trapped instance.
   assert.ok((await names(page)).length >= 2);
+  await ctx.close();
+});
+
+// ---------------------------------------------------------------- the diagnosis view
+
+const TRIP = path.join(FIX, 'i3-udds-heater-2500w.csv'); // ecoroute synth i3-2014, UDDS, accessory_power=2500 W, seed 3, reduced to 1 Hz
+const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
+const LEAF_TABLE = path.join(ROOT, 'routes/measured/thesis/leaf-2013-tables-4-1-4-2.csv');
+
+const diagDone = (page) => page.waitForSelector('[data-testid=diagnosis][data-state=done]');
+const percent = (t) => Number(t.replace(/[−–]/g, '-').replace(/[^0-9.+-]/g, ''));
+const verdictName = (page) => page.textContent('[data-testid=verdict] .verdict-name');
+/** Every `magnitude ± uncertainty W…` shown in the candidates table, as numbers. */
+const wattMagnitudes = async (page) => [...(await page.textContent('[data-testid=candidates]')).matchAll(/(-?[\d,]+(?:\.\d+)?) ± [\d,.]+ W\b/g)].map((m) => number(m[1]));
+
+async function diagnoseUpload(page, vehicle, file) {
+  await page.selectOption('[data-testid=vehicle-select]', vehicle);
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=measured-upload]', file);
+  await diagDone(page);
+}
+
+
+test('diagnose a measured trip: the verdict, the gap closed, where and the candidates', async (t) => {
+  const before = foreign.length;
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  const routes = await names(page);
+  await diagnoseUpload(page, 'i3-2014', TRIP);
+  assert.equal(await errorText(page), '');
+  const tripVerdict = await verdictName(page);
+  t.diagnostic(`verdict: ${await page.textContent('[data-testid=verdict]')}`);
+  const gapBefore = percent(await page.textContent('[data-testid=gap-before]'));
+  const gapAfter = percent(await page.textContent('[data-testid=gap-after]'));
+  const watts = await wattMagnitudes(page);
+  t.diagnostic(`gap ${gapBefore} % -> ${gapAfter} %; W magnitudes in the candidates: ${watts.join(', ')}`);
+  await shot(page, '13-diagnosis');
+  await page.screenshot({ path: '/tmp/diag-desktop.png', fullPage: true });
+  // the same view at phone width
+  await page.setViewportSize({ width: 390, height: 800 });
+  await page.screenshot({ path: '/tmp/diag-phone.png', fullPage: true });
+  const phoneWidth = await page.evaluate(() => document.documentElement.scrollWidth);
+  await page.setViewportSize({ width: 1280, height: 900 });
+  assert.equal(phoneWidth, 390, 'no horizontal scrolling of the page at phone width');
+  assert.equal(tripVerdict, 'accessory_power');
+  assert.match(await page.textContent('[data-testid=verdict]'), /accessory_power/);
+  assert.ok(watts.some((w) => w >= 2000 && w <= 3000), `a magnitude between 2000 and 3000 W among ${watts.join(', ')}`);
+  assert.ok(Math.abs(gapAfter) < Math.abs(gapBefore), `gap ${gapBefore} -> ${gapAfter}`);
+  const groups = await page.$$eval('[data-testid=where] tbody tr[data-group]', (trs) => trs.map((tr) => tr.dataset.group));
+  assert.ok(groups.length >= 5, `${groups.length} where rows`);
+  for (const g of ['regime', 'speed', 'distance']) assert.ok(groups.includes(g), `group ${g}`);
+  assert.ok(await page.locator('[data-testid=candidates] tbody tr').count() >= 2);
+  assert.equal(await page.locator('[data-testid=diagnosis] svg.chart').count(), 2, 'the cumulative energy and the per-window gap');
+  // the route comparison is untouched
+  await page.click('[data-testid=tab-compare]');
+  assert.deepEqual(await names(page), routes);
+  await page.click('[data-testid=tab-diagnose]');
+  const tripLink = await shareUrl(page);
+  t.diagnostic(`share link with the fixture's diagnosis (i3-2014, 2 bundled routes): ${tripLink.length} characters`);
+  assert.ok(tripLink.length <= 16384);
+  assert.match(await page.textContent('[data-testid=diag-link-info]'), /1 Hz copy/);
+  assert.deepEqual(foreign.slice(before), []);
+  await ctx.close();
+});
+
+test('the diagnosis share link opens in a fresh page with the same verdict, and survives a reload', async () => {
+  const ctx0 = await context();
+  const first = await open(ctx0);
+  await diagnoseUpload(first, 'i3-2014', TRIP);
+  const tripVerdict = await verdictName(first);
+  const tripLink = await shareUrl(first);
+  await ctx0.close();
+  const ctx = await context();
+  const page = await open(ctx, tripLink.slice(server.url.length));
+  await diagDone(page);
+  assert.equal(await page.getAttribute('#main', 'data-view'), 'diagnose');
+  assert.equal(await page.inputValue('[data-testid=vehicle-select]'), 'i3-2014');
+  assert.match(await page.textContent('[data-testid=diagnosis]'), /from the 1 Hz copy in the link/);
+  assert.equal(await verdictName(page), tripVerdict);
+  assert.equal(await errorText(page), '');
+  // sharing it again gives the same link (the compact copy is kept as it came)
+  assert.equal(await shareUrl(page), tripLink);
+  await shot(page, '14-diagnosis-from-link');
+  await page.reload();
+  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
+  await diagDone(page);
+  assert.match(await page.textContent('[data-testid=diagnosis]'), /from the 1 Hz copy saved in this browser/);
+  assert.equal(await verdictName(page), tripVerdict);
+  await ctx.close();
+});
+
+test('a measured trip without an energy channel: a message naming the file, the page keeps working', async () => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  const want = await rows(page);
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  const ranked = await rows(page);
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=measured-upload]', NO_ENERGY);
+  await page.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0);
+  const msg = await errorText(page);
+  assert.match(msg, /measured-no-energy\.csv/);
+  assert.match(msg, /energy channel/);
+  assert.equal(await page.getAttribute('[data-testid=diagnosis]', 'data-state'), 'empty');
+  await shot(page, '15-diagnosis-bad-file');
+  // routes and vehicle kept; the comparison still ranks, also after another change
+  await page.click('[data-testid=tab-compare]');
+  assert.equal(await page.inputValue('[data-testid=vehicle-select]'), 'i3-2014');
+  assert.deepEqual(await rows(page), ranked);
+  assert.equal(want.length, ranked.length);
+  await page.setInputFiles('[data-testid=route-upload]', path.join(FIX, 'errand.csv'));
+  await page.waitForSelector('[data-testid=ranking] > [data-route="Errand loop"]');
+  assert.equal((await names(page)).length, 3);
+  assert.equal(await errorText(page), '');
+  // and the view still diagnoses a good file
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.equal(await errorText(page), '');
+  // a bad file now leaves that diagnosis as it was
+  const verdict = await verdictName(page);
+  await page.setInputFiles('[data-testid=measured-upload]', NO_ENERGY);
+  await page.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0);
+  assert.equal(await verdictName(page), verdict);
+  assert.match(await page.textContent('#diag-measured-name'), /i3-udds-heater-2500w\.csv/);
+  await ctx.close();
+});
+
+test('a trip and a file named like HTML are shown as text and nothing runs', async () => {
+  const text = fs.readFileSync(TRIP, 'utf8').replace(/^# name: .*$/m, `# name: ${INJECT}`);
+  const file = { name: `${INJECT}.csv`, mimeType: 'text/csv', buffer: Buffer.from(text) };
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=measured-upload]', file);
+  await diagDone(page);
+  const shown = await page.textContent('[data-testid=diagnosis]');
+  assert.ok(shown.includes(INJECT), 'the trip name as text');
+  assert.ok((await page.textContent('#diag-measured-name')).includes(`${INJECT}.csv`), 'the file name as text');
+  assert.equal(await page.locator('img').count(), 0);
+  // the same from a link
+  const url = await shareUrl(page);
+  const ctx2 = await context();
+  const fresh = await open(ctx2, url.slice(server.url.length));
+  await diagDone(fresh);
+  assert.ok((await fresh.textContent('[data-testid=diagnosis]')).includes(INJECT));
+  assert.equal(await fresh.locator('img').count(), 0);
+  // a bad file with such a name: the message shows it as text
+  await fresh.setInputFiles('[data-testid=measured-upload]', { name: `${INJECT}.csv`, mimeType: 'text/csv', buffer: fs.readFileSync(NO_ENERGY) });
+  await fresh.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0);
+  assert.ok((await errorText(fresh)).includes(`${INJECT}.csv`));
+  assert.equal(await fresh.locator('img').count(), 0);
+  await fresh.waitForTimeout(300);
+  assert.deepEqual(dialogs, []);
+  await ctx2.close();
+  await ctx.close();
+});
+
+test('calibration and validation trips: shown, carried by the link, re-run when the vehicle changes', async (t) => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await diagnoseUpload(page, 'i3-2014', TRIP);
+  await page.setInputFiles('[data-testid=calibrate-upload]', TRIP);
+  await page.waitForSelector('[data-testid=calibration]');
+  await page.setInputFiles('[data-testid=validate-upload]', TRIP);
+  await page.waitForSelector('[data-testid=validation]');
+  await diagDone(page);
+  assert.equal(await errorText(page), '');
+  assert.match(await page.textContent('[data-testid=calibration]'), /Calibrated first on/);
+  assert.match(await page.textContent('[data-testid=validation]'), /Validated on/);
+  const url = await shareUrl(page);
+  t.diagnostic(`link with the measured, calibration and validation trips: ${url.length} characters`);
+  assert.match(await page.textContent('[data-testid=diag-link-info]'), /calibration trip and the validation trip/);
+  const ctx2 = await context();
+  const fresh = await open(ctx2, url.slice(server.url.length));
+  await diagDone(fresh);
+  assert.ok(await fresh.locator('[data-testid=calibration]').count());
+  assert.ok(await fresh.locator('[data-testid=validation]').count());
+  assert.equal(await errorText(fresh), '');
+  await ctx2.close();
+  // another vehicle: the diagnosis re-runs for it
+  await page.selectOption('[data-testid=vehicle-select]', 'leaf-2013');
+  await page.waitForFunction(() => document.querySelector('[data-testid=diagnosis]').dataset.state === 'done' && /Nissan Leaf/.test(document.querySelector('[data-testid=diagnosis]').textContent));
+  assert.ok(await page.locator('[data-testid=calibration]').count());
+  assert.equal(await errorText(page), '');
+  await ctx.close();
+});
+
+test('a component measurement table is diagnosed row by row and shared as its text', async () => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await diagnoseUpload(page, 'leaf-2013', LEAF_TABLE);
+  assert.equal(await errorText(page), '');
+  assert.ok(await page.locator('[data-testid=rows] tbody tr').count() >= 10);
+  assert.equal(await page.locator('[data-testid=diagnosis] svg.chart').count(), 0);
+  const verdict = await verdictName(page);
+  const url = await shareUrl(page);
+  const ctx2 = await context();
+  const fresh = await open(ctx2, url.slice(server.url.length));
+  await diagDone(fresh);
+  assert.equal(await verdictName(fresh), verdict);
+  await ctx2.close();
+  await ctx.close();
+});
+
+test('a damaged diagnosis part of a link: a clear message, the comparison kept', async () => {
+  const link = (w) => '#v1.' + zlib.deflateRawSync(Buffer.from(JSON.stringify(w))).toString('base64url');
+  const base = { r: [{ k: 'b', f: 'town1.csv', n: 'Town 1' }], veh: { p: 'i3-2014', o: {} }, w: 0.5, o: 'energy', s: null, cb: false, u: 'metric' };
+  const trip = { f: 'x.csv', n: 'x', s: [0, 100, 0, 0], g: [0, 0, 0, 0], b: [300, 0, 0, 0] };
+  const cases = [
+    [{ ...base, dg: { m: { ...trip, g: [0, 0] } } }, /diagnosis\.measured\.grade_cpct: 2 values for 4 samples/],
+    [{ ...base, dg: { m: { ...trip, b: undefined } } }, /diagnosis\.measured: no energy channel/],
+    [{ ...base, dg: { m: { ...trip, s: [0, 1.5, 0, 0] } } }, /diagnosis\.measured\.speed_cmps\[1\]: expected a whole number/],
+    [{ ...base, dg: { m: { ...trip, b: [1e300, 0, 0, 0] } } }, /diagnosis\.measured\.battery_dw\[0\]: the value is out of range/],
+    [{ ...base, dg: { m: trip, z: 1 } }, /diagnosis: unknown field `z`/],
+    [{ ...base, dg: { m: { f: 'x.csv', x: 7 } } }, /diagnosis\.measured\.text: expected text/],
+    [{ ...base, vw: 'x' }, /view: expected d/],
+  ];
+  const ctx = await context();
+  // the same link without the new parts opens as before, on the route comparison
+  const old = await open(ctx, link(base));
+  await old.waitForSelector('[data-testid=ranking] > [data-route="Town 1"]');
+  assert.equal(await old.getAttribute('#main', 'data-view'), 'compare');
+  assert.equal(await errorText(old), '');
+  await old.close();
+  const page = await open(ctx);
+  await page.setInputFiles('[data-testid=route-upload]', path.join(FIX, 'errand.csv'));
+  await page.waitForSelector('[data-testid=ranking] > [data-route="Errand loop"]');
+  const want = await rows(page);
+  for (const [w, re] of cases) {
+    const p2 = await open(ctx, link(w));
+    await p2.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0);
+    const msg = await errorText(p2);
+    assert.match(msg, /This link is not valid/);
+    assert.match(msg, re);
+    assert.deepEqual(await rows(p2), want, `routes kept after ${msg}`);
+    await p2.close();
+  }
+  // a valid part the model refuses (too short a trip): the comparison opens, the diagnosis says why
+  const p3 = await open(ctx, link({ ...base, dg: { m: { ...trip, s: [0, 0, 0], g: [0, 0, 0], b: [300, 0, 0] } }, vw: 'd' }));
+  await p3.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0);
+  assert.match(await errorText(p3), /the diagnosis could not be run/);
+  assert.equal(await p3.getAttribute('[data-testid=diagnosis]', 'data-state'), 'error');
+  assert.deepEqual(await names(p3), ['Town 1']);
+  await p3.close();
+  await ctx.close();
+});
+
+test('a trip too long for a link is left out of it, says so, and survives a reload', async (t) => {
+  // A deterministic 3-hour trip at 1 Hz with a battery power channel.
+  let s = 7, v = 0;
+  const lines = ['# name: Long trip', 'time_s,speed_mps,battery_power_kw'];
+  for (let i = 0; i <= 3 * 3600; i++) {
+    s = (s * 1103515245 + 12345) % 2147483648;
+    const a = i > 5 && i < 3 * 3600 - 5 ? ((s / 2147483648) - 0.48) * 1.5 : -v;
+    v = Math.max(0, Math.min(30, v + a));
+    lines.push(`${i},${v.toFixed(2)},${(0.4 + 0.012 * v * v + 1.6 * Math.max(0, a) * v / 3 - 0.8 * Math.max(0, -a) * v / 3).toFixed(2)}`);
+  }
+  const file = path.join(ART, 'long-trip.csv');
+  fs.writeFileSync(file, lines.join('\n') + '\n');
+  const ctx = await context();
+  const page = await open(ctx);
+  await diagnoseUpload(page, 'i3-2014', file);
+  assert.equal(await errorText(page), '');
+  const url = await shareUrl(page);
+  const info = await page.textContent('[data-testid=diag-link-info]');
+  t.diagnostic(`${url.length} characters; ${info}`);
+  assert.ok(url.length <= 16384);
+  assert.match(info, /not in the share link/);
+  const verdict = await verdictName(page);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
+  await diagDone(page);
+  assert.match(await page.textContent('[data-testid=diagnosis]'), /saved in this browser/);
+  t.diagnostic(`verdict ${verdict}; after the reload, from the 1 Hz copy: ${await verdictName(page)}`);
   await ctx.close();
 });
 

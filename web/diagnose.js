@@ -1,0 +1,437 @@
+// The "Diagnose a measured trip" view: uploads, the model's `diagnose` call,
+// rendering. JS draws, Rust computes: every energy, gap and effect shown comes
+// from the model's answer; this file converts units for display and adds up
+// the per-window energies to plot them cumulatively.
+
+import { el, clear, $, num, duration } from './dom.js';
+import { lineChart } from './chart.js';
+
+const MAX_UPLOAD = 50 * 1024 * 1024;
+const MAX_TABLE_SHARED = 200_000; // characters of a component table a link may carry (share.js checks the same)
+
+/** Display words for the model's effect names (the model reports the names). */
+const EFFECT_WORDS = {
+  accessory_power: 'a constant extra accessory load (heating, A/C, other consumers)',
+  mass: 'extra mass (payload, passengers, equipment)',
+  aero_drag: 'aerodynamic drag different from the coast-down coefficients',
+  headwind: 'a constant headwind or tailwind',
+  rolling_resistance: 'rolling resistance different from the coast-down coefficients (tyres, road, cold)',
+  regen_fraction: 'a different share of braking recovered by the motor',
+  motor_efficiency: 'motor and inverter losses different from the model',
+  driveline_loss: 'driveline and transmission losses different from the model',
+  battery_resistance: 'a different battery internal resistance (cold or aged battery)',
+  cold_start: 'warm-up fuel of an engine started cold',
+  fuel_cutoff: 'deceleration fuel cut-off the model does not do',
+  engine_efficiency: 'an engine more or less efficient at load than the model',
+  engine_friction: 'engine friction different from the model',
+};
+const GROUPS = { regime: 'Driving regime', speed: 'Speed', acceleration: 'Acceleration', grade: 'Grade', mode: 'Hybrid mode', distance: 'Distance along the trip' };
+const CHANNELS = { battery: 'battery terminal energy', fuel: 'fuel energy', fuel_and_battery: 'fuel and battery energy' };
+const SERIES = { measured: '#1d2430', model: '#1b6ac9', corrected: '#d9480f' };
+
+const kwh = (kj) => kj / 3600;
+/** A number without a “-0” when it rounds to zero. */
+const fix = (v, d) => { const t = num(v, d); return /^-0(\.0*)?$/.test(t) ? t.slice(1) : t; };
+const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${v > 0 && !/^0(\.0*)?$/.test(t) ? '+' : ''}${t} %`; };
+
+/** Digits for `magnitude ± uncertainty`: two significant digits of the uncertainty. */
+function digitsFor(mag, unc) {
+  const ref = Number.isFinite(unc) && unc > 0 ? unc : Math.abs(mag);
+  if (!(ref > 0)) return 2;
+  return Math.max(0, Math.min(4, 1 - Math.floor(Math.log10(ref))));
+}
+function paramText(p) {
+  const d = digitsFor(p.magnitude, p.uncertainty);
+  return `${fix(p.magnitude, d)} ± ${num(p.uncertainty, d)} ${p.unit}`;
+}
+
+/** Appends the nodes that are there (sections may be left out). */
+function add(box, ...kids) { box.append(...kids.flat().filter(Boolean)); }
+
+const paint = () => new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
+
+/**
+ * `deps`: {call, spec(), vehicleName(), showError, clearError, persist(), units()}.
+ * The inputs: `{file, bytes, kind?, text?, compact?}` per slot; `source` says where
+ * the measured trip came from ('upload' | 'link' | 'storage').
+ */
+export class DiagnosisView {
+  constructor(deps) {
+    this.d = deps;
+    this.inputs = { measured: null, calibrate: null, validate: null };
+    this.source = 'upload';
+    this.result = null; // the model's answer for the current inputs and vehicle
+    this.failure = null; // message when the current inputs could not be diagnosed
+    this.compacts = { measured: null, calibrate: null, validate: null };
+    this.compactNotes = [];
+    this.ranFor = null; // JSON of the vehicle of the last run
+    this.seq = 0;
+    this.busy = false;
+    this.linkInfo = '';
+    this.wire();
+    this.render();
+  }
+
+  wire() {
+    for (const slot of ['measured', 'calibrate', 'validate']) {
+      const input = $(`#diag-${slot}-file`);
+      input.addEventListener('change', async () => {
+        const f = input.files[0];
+        input.value = '';
+        if (f) await this.upload(slot, f);
+      });
+    }
+    const panel = $('#diag-input-panel');
+    panel.addEventListener('dragover', (e) => { e.preventDefault(); panel.classList.add('dragging'); });
+    panel.addEventListener('dragleave', () => panel.classList.remove('dragging'));
+    panel.addEventListener('drop', (e) => {
+      e.preventDefault();
+      panel.classList.remove('dragging');
+      const f = e.dataTransfer?.files?.[0];
+      if (f) this.upload('measured', f);
+    });
+  }
+
+  /** What a share link / localStorage carries, or null. */
+  shareable({ extras = true } = {}) {
+    const m = this.inputs.measured;
+    if (!m) return null;
+    let measured;
+    if (m.kind === 'table' && m.text.length <= MAX_TABLE_SHARED) measured = { kind: 'table', file: m.file, text: m.text };
+    else if (this.compacts.measured) measured = { kind: 'trip', file: m.file, compact: this.compacts.measured };
+    else return null;
+    const out = { measured };
+    if (extras) {
+      for (const slot of ['calibrate', 'validate']) if (this.inputs[slot] && this.compacts[slot]) out[slot] = { file: this.inputs[slot].file, compact: this.compacts[slot] };
+    }
+    return out;
+  }
+
+  async upload(slot, f) {
+    this.d.clearError();
+    let bytes;
+    try {
+      if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
+      bytes = new Uint8Array(await f.arrayBuffer());
+    } catch (e) { this.d.showError(e.message); return; }
+    const item = { file: f.name, bytes };
+    const next = { ...this.inputs, [slot]: item };
+    if (!next.measured) {
+      // A calibration or validation trip before the measured one: keep it for later.
+      this.inputs = next;
+      this.compacts[slot] = null;
+      this.render();
+      return;
+    }
+    await this.run(next, slot === 'measured' ? 'upload' : this.source, { keepOnError: true });
+  }
+
+  remove(slot) {
+    this.d.clearError();
+    const next = { ...this.inputs, [slot]: null };
+    if (slot === 'measured' || !next.measured) {
+      this.seq++;
+      this.setBusy(false);
+      this.inputs = next;
+      this.result = null; this.failure = null; this.compactNotes = [];
+      this.compacts[slot] = null;
+      this.render();
+      this.d.persist();
+      return;
+    }
+    this.run(next, this.source, { keepOnError: true });
+  }
+
+  /** Opens a diagnosis from a link or localStorage (`shared` as share.js decodes it); never throws. */
+  async load(shared, source, what) {
+    this.seq++;
+    this.setBusy(false);
+    this.result = null; this.failure = null; this.compactNotes = [];
+    this.compacts = { measured: null, calibrate: null, validate: null };
+    this.inputs = { measured: null, calibrate: null, validate: null };
+    this.source = source;
+    if (!shared) { this.ranFor = null; this.render(); return true; }
+    const next = { measured: null, calibrate: null, validate: null };
+    const enc = new TextEncoder();
+    try {
+      // The link's compact copies stay as they are (fixedCompact), so sharing again gives the same link.
+      const m = shared.measured;
+      if (m.kind === 'table') next.measured = { file: m.file, kind: 'table', text: m.text, bytes: enc.encode(m.text) };
+      else next.measured = { file: m.file, kind: 'trip', fixedCompact: m.compact, bytes: enc.encode(this.d.call('compact_trip_csv', m.compact)) };
+      for (const slot of ['calibrate', 'validate']) {
+        const t = shared[slot];
+        if (t) next[slot] = { file: t.file, fixedCompact: t.compact, bytes: enc.encode(this.d.call('compact_trip_csv', t.compact)) };
+      }
+    } catch (e) {
+      this.failure = e.message;
+      this.render();
+      this.d.showError(`${what}: its measured trip could not be read: ${e.message}`);
+      return false;
+    }
+    return this.run(next, source, { what });
+  }
+
+  /** Re-runs when the vehicle changed since the last run. */
+  vehicleChanged() {
+    if (!this.inputs.measured) return;
+    if (JSON.stringify(this.d.spec()) === this.ranFor) return;
+    this.run(this.inputs, this.source);
+  }
+
+  /**
+   * Diagnoses `next` with the page's vehicle. On success the inputs are committed;
+   * on failure too (the trip is kept to try another vehicle), unless `keepOnError`:
+   * an upload that fails leaves the previous inputs and diagnosis as they were.
+   */
+  async run(next, source, { keepOnError = false, what = null } = {}) {
+    const seq = ++this.seq;
+    const vehicle = this.d.spec();
+    this.setBusy(true, next.measured.file);
+    await paint();
+    if (seq !== this.seq) return false;
+    const slots = ['measured', 'calibrate', 'validate'];
+    let res;
+    const compacts = { measured: null, calibrate: null, validate: null };
+    const notes = [];
+    try {
+      const req = { vehicle, measured_file: next.measured.file };
+      if (next.calibrate) req.calibrate_file = next.calibrate.file;
+      if (next.validate) req.validate_file = next.validate.file;
+      res = this.d.call('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
+      for (const k of slots) if (next[k]?.fixedCompact) compacts[k] = next[k].fixedCompact;
+      if (!compacts.measured && res.kind === 'trip') compacts.measured = res.compact;
+      // The model gives the compact copy only of the measured trip: diagnose the
+      // calibration / validation trips alone to get theirs (for the share link).
+      for (const slot of ['calibrate', 'validate']) {
+        if (!next[slot] || compacts[slot]) continue;
+        try {
+          const alone = this.d.call('diagnose', { vehicle, measured_file: next[slot].file }, next[slot].bytes);
+          if (alone.kind === 'trip') compacts[slot] = alone.compact;
+        } catch (e) {
+          notes.push(`The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${e.message}).`);
+        }
+      }
+      if (res.kind === 'table' && next.validate) notes.push('A component table is diagnosed on its own rows: the validation trip is not used.');
+    } catch (e) {
+      if (seq !== this.seq) return false;
+      const named = slots.some((k) => next[k] && e.message.includes(next[k].file));
+      const msg = named ? e.message : `${next.measured.file}: ${e.message}`;
+      this.setBusy(false);
+      if (keepOnError) {
+        // A file that could not be diagnosed is not taken: what was shown stays.
+        this.d.showError(msg);
+        this.render();
+        return false;
+      }
+      // Keep the trip (and its last compact copy) so another vehicle can be tried and the link still carries it.
+      for (const k of slots) compacts[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
+      Object.assign(this, { inputs: next, source, result: null, failure: msg, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
+      this.d.showError(what ? `${what}: the diagnosis could not be run: ${msg}` : msg);
+      this.render();
+      this.d.persist();
+      return false;
+    }
+    if (seq !== this.seq) return false;
+    // What the model read decides how a link carries it: a component table as its text, a trip as its 1 Hz copy.
+    if (res.kind === 'table' && next.measured.kind !== 'table') next = { ...next, measured: { ...next.measured, kind: 'table', text: new TextDecoder('utf-8').decode(next.measured.bytes) } };
+    else if (res.kind === 'trip' && next.measured.kind !== 'trip') next = { ...next, measured: { ...next.measured, kind: 'trip' } };
+    Object.assign(this, { inputs: next, source, result: res, failure: null, compacts, compactNotes: notes, ranFor: JSON.stringify(vehicle) });
+    this.setBusy(false);
+    this.render();
+    this.d.persist();
+    return true;
+  }
+
+  setBusy(on, file) {
+    this.busy = on;
+    const box = $('#diagnosis');
+    box.setAttribute('aria-busy', on ? 'true' : 'false');
+    if (on) box.dataset.state = 'busy';
+    $('#diag-status').textContent = on ? `Diagnosing ${file} for ${this.d.vehicleName()}…` : '';
+    $('#diag-input-panel').classList.toggle('busy', on);
+  }
+
+  setLinkInfo(text) {
+    this.linkInfo = text;
+    const p = $('#diag-link-info');
+    if (p) p.textContent = text;
+  }
+
+  // ---------------------------------------------------------------- rendering
+
+  render() {
+    this.renderInputs();
+    const box = clear($('#diagnosis'));
+    if (!this.busy) box.dataset.state = this.result ? 'done' : this.failure ? 'error' : 'empty';
+    if (!this.inputs.measured) {
+      add(box, el('p', { class: 'muted', text: 'Upload a measured trip to see where the model and the car disagree, and which unmodelled effect explains the gap. The trip is diagnosed for the vehicle selected under Vehicle.' }));
+      return;
+    }
+    if (!this.result) {
+      add(box, el('p', { class: 'diag-failed' }, el('strong', { text: 'Not diagnosed: ' }), el('span', { text: this.failure || '' })),
+        el('p', { class: 'muted', text: 'Choose another vehicle or upload another file; your routes and vehicle are kept.' }));
+      return;
+    }
+    const res = this.result;
+    if (res.kind === 'table') this.renderTable(box, res.diagnosis);
+    else this.renderTrip(box, res.diagnosis);
+  }
+
+  renderInputs() {
+    for (const slot of ['measured', 'calibrate', 'validate']) {
+      const at = clear($(`#diag-${slot}-name`));
+      const item = this.inputs[slot];
+      if (!item) continue;
+      at.append(el('span', { class: 'file-name', text: item.file }));
+      if (slot === 'measured' && this.source !== 'upload') at.append(el('span', { class: 'muted', text: this.source === 'link' ? ' (the 1 Hz copy in the link)' : ' (the 1 Hz copy saved in this browser)' }));
+      at.append(' ', el('button', { type: 'button', class: 'small', 'aria-label': `Remove ${item.file}`, onclick: () => this.remove(slot) }, 'Remove'));
+    }
+  }
+
+  verdictBlock(d) {
+    const others = d.verdict_effects.filter((n) => n !== d.verdict);
+    let words;
+    if (d.verdict === 'none') words = 'the model matches this measurement within its noise; no effect is needed.';
+    else if (d.verdict === 'unexplained') words = 'no candidate effect explains the gap well enough.';
+    else words = `${EFFECT_WORDS[d.verdict] || 'an effect the model does not include'}${others.length ? `, together with ${others.join(', ')}` : ''}.`;
+    const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
+    return el('div', { class: cls },
+      el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),
+      el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }));
+  }
+
+  energyCards(d) {
+    return el('div', { class: 'diag-cards' },
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Measured' }), el('div', { class: 'diag-num', text: `${num(kwh(d.measured_kj), 3)} kWh` })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Model' }), el('div', { class: 'diag-num', text: `${num(kwh(d.simulated_kj), 3)} kWh` })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Gap before (measured − model)' }), el('div', { class: 'diag-num', dataset: { testid: 'gap-before' }, text: pct(d.gap_before_pct) })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Gap after the verdict’s correction (held-out)' }), el('div', { class: 'diag-num', dataset: { testid: 'gap-after' }, text: pct(d.gap_after_pct) })));
+  }
+
+  sourceLine() {
+    if (this.source === 'link') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: 'Recomputed from the 1 Hz copy in the link (the original log is not in the link).' });
+    if (this.source === 'storage') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: 'Recomputed from the 1 Hz copy saved in this browser (the original log is not kept).' });
+    return null;
+  }
+
+  renderTrip(box, d) {
+    const u = this.d.units();
+    const facts = [`${num(d.distance_m * u.dist.f, 2)} ${u.dist.name}`, `${duration(d.duration_s)} min`, CHANNELS[d.channel] || d.channel];
+    if (d.mean_ambient_c !== null && d.mean_ambient_c !== undefined) facts.push(`mean ambient ${num(d.mean_ambient_c, 1)} °C`);
+    add(box, 
+      el('h3', { class: 'diag-trip' }, el('span', { text: d.trip })),
+      el('p', { class: 'muted' }, el('span', { text: this.inputs.measured.file }), ` · vehicle ${this.d.vehicleName()} · ${facts.join(' · ')}`),
+      this.sourceLine(),
+      this.verdictBlock(d),
+      this.energyCards(d));
+    // charts: cumulative energy along the trip, and the per-window gap
+    const w = d.windows;
+    const x = w.end_time_s.map((t) => t / 60);
+    const cum = (a) => { let s = 0; return a.map((v) => kwh(s += v)); };
+    const gap = (a, b) => a.map((v, i) => v - b[i]);
+    add(box, el('div', { class: 'plots' },
+      lineChart({ title: 'Cumulative energy (kWh) along the trip', xLabel: 'time (min)', yLabel: 'kWh', zero: true, lines: [
+        { name: 'measured', color: SERIES.measured, x, y: cum(w.measured_kj) },
+        { name: 'model', color: SERIES.model, x, y: cum(w.simulated_kj) },
+        { name: 'model with the verdict’s correction', color: SERIES.corrected, x, y: cum(w.corrected_kj) },
+      ] }),
+      lineChart({ title: `Gap per ${w.end_time_s.length > 1 ? num(w.end_time_s[1] - w.end_time_s[0], 0) : 10} s window (kJ), measured − model`, xLabel: 'time (min)', yLabel: 'kJ', zero: true, lines: [
+        { name: 'measured − model', color: SERIES.model, x, y: gap(w.measured_kj, w.simulated_kj), step: true },
+        { name: 'measured − corrected model', color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
+      ] })));
+    add(box, el('h3', { text: 'Where the gap is' }), this.whereTable(d));
+    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects),
+      el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds || 'several'} folds of the ${d.n_windows || w.end_time_s.length} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.` }));
+    this.extras(box, d);
+  }
+
+  whereTable(d) {
+    const body = el('tbody');
+    let group = null;
+    for (const r of d.where) {
+      if (r.group !== group) {
+        group = r.group;
+        body.append(el('tr', { class: 'group' }, el('th', { colspan: 7, scope: 'colgroup', text: GROUPS[group] || group })));
+      }
+      body.append(el('tr', { dataset: { group: r.group } },
+        el('th', { scope: 'row', text: r.regime }),
+        el('td', { text: duration(r.time_s) }),
+        el('td', { text: fix(r.measured_kj, 0) }),
+        el('td', { text: fix(r.simulated_kj, 0) }),
+        el('td', { text: fix(r.residual_kj, 0) }),
+        el('td', { text: pct(r.gap_share_pct) }),
+        el('td', { text: fix(r.residual_after_kj, 0) })));
+    }
+    return el('div', {}, el('p', { class: 'muted small-text', text: 'Energies in kJ. The gap is measured − model; its share is of the whole trip’s gap; “gap after” is with the verdict’s correction.' }),
+      el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'where' } },
+      el('thead', {}, el('tr', {}, ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after'].map((c) => el('th', { scope: 'col', text: c })))),
+      body)));
+  }
+
+  candidatesTable(effects, verdictEffects) {
+    const chosen = [...verdictEffects].sort().join('+');
+    const body = el('tbody', {}, effects.map((e, i) => {
+      const names = e.params.length ? e.params : [{ name: e.name, magnitude: e.magnitude, uncertainty: e.uncertainty, unit: e.unit, at_bound: e.at_bound }];
+      const isChosen = chosen && names.map((p) => p.name).sort().join('+') === chosen;
+      const bound = names.filter((p) => p.at_bound).map((p) => p.name);
+      return el('tr', { class: isChosen ? 'chosen' : null, dataset: { effect: e.name } },
+        el('td', { class: 'idx', text: String(i + 1) }),
+        el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: 'verdict' }) : null),
+        el('td', { class: 'mag', dataset: { label: 'Magnitude' } }, names.map((p) => el('div', { class: 'param' }, names.length > 1 ? el('span', { class: 'muted', text: `${p.name}: ` }) : null, el('span', { text: paramText(p) })))),
+        el('td', { dataset: { label: 'Lowers the held-out error by' }, text: `${fix(e.fit_improvement_pct, 0)} %` }),
+        el('td', { dataset: { label: 'Gap after (held-out)' }, text: pct(e.heldout_gap_after_pct) }),
+        el('td', { class: bound.length || e.at_bound ? 'at-bound' : 'no-bound', text: bound.length || e.at_bound ? `at bound${bound.length && names.length > 1 ? ` (${bound.join(', ')})` : ''}` : '' }));
+    }));
+    return el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table candidates', dataset: { testid: 'candidates' } },
+      el('thead', {}, el('tr', {}, ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Gap after (held-out)', 'At bound'].map((c) => el('th', { scope: 'col', text: c })))),
+      body));
+  }
+
+  extras(box, d) {
+    const lines = [];
+    if (d.calibration) {
+      const c = d.calibration;
+      lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'calibration' } },
+        el('strong', { text: 'Calibrated first on ' }), el('span', { class: 'file-name', text: c.trip }), ': ',
+        c.effects.length ? c.effects.map((p) => `${p.name} ${paramText(p)}${p.at_bound ? ' (at bound)' : ''}`).join('; ') : 'no effect needed',
+        ` — gap on that trip ${pct(c.gap_before_pct)} → ${pct(c.gap_after_pct)} (its noise: ±${num(Math.abs(c.noise_gap_pct), 1)} %). The diagnosis above starts from the calibrated car.`));
+    }
+    if (d.validation) {
+      const v = d.validation;
+      lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation' } },
+        el('strong', { text: 'Validated on ' }), el('span', { class: 'file-name', text: v.trip }),
+        `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`));
+    }
+    if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
+    this.notes(box, d.notes || []);
+  }
+
+  notes(box, notes) {
+    const all = [...notes, ...this.compactNotes];
+    if (all.length) add(box, el('h3', { text: 'Notes' }), el('ul', { class: 'diag-notes' }, all.map((n) => el('li', { text: n }))));
+    add(box, el('p', { id: 'diag-link-info', class: 'muted small-text', dataset: { testid: 'diag-link-info' }, text: this.linkInfo }));
+  }
+
+  renderTable(box, d) {
+    add(box, 
+      el('h3', { class: 'diag-trip' }, el('span', { text: `Component measurement ${d.file}` })),
+      el('p', { class: 'muted', text: `vehicle ${this.d.vehicleName()} · ${d.rows.length} rows (energy per Appendix A row)` }),
+      this.sourceLine(),
+      this.verdictBlock(d),
+      this.energyCards(d));
+    const body = el('tbody', {}, d.rows.map((r) => el('tr', {},
+      el('th', { scope: 'row', text: r.route }),
+      el('td', { class: 'left', text: r.quantity }),
+      el('td', { text: num(r.measured_kwh, 3) }),
+      el('td', { text: num(r.simulated_kwh, 3) }),
+      el('td', { text: num(r.corrected_kwh, 3) }),
+      el('td', { text: pct(r.gap_pct) }),
+      el('td', { text: pct(r.gap_after_pct) }))));
+    add(box, el('h3', { text: 'Row by row' }), el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
+      el('thead', {}, el('tr', {}, ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'].map((c) => el('th', { scope: 'col', text: c })))),
+      body)));
+    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects),
+      el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds} folds of the rows and scored on the rows left out.` }));
+    if (d.calibration) this.extras(box, d); else this.notes(box, d.notes || []);
+  }
+}
