@@ -430,7 +430,8 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   await diagnoseUpload(page, 'i3-2014', TRIP);
   assert.equal(await errorText(page), '');
   const tripVerdict = await verdictName(page);
-  t.diagnostic(`verdict: ${await page.textContent('[data-testid=verdict]')}`);
+  const verdictText = await page.textContent('[data-testid=verdict]');
+  t.diagnostic(verdictText);
   const gapBefore = percent(await page.textContent('[data-testid=gap-before]'));
   const gapAfter = percent(await page.textContent('[data-testid=gap-after]'));
   const watts = await wattMagnitudes(page);
@@ -443,9 +444,6 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   const phoneWidth = await page.evaluate(() => document.documentElement.scrollWidth);
   await page.setViewportSize({ width: 1280, height: 900 });
   assert.equal(phoneWidth, 390, 'no horizontal scrolling of the page at phone width');
-  assert.equal(tripVerdict, 'accessory_power');
-  assert.match(await page.textContent('[data-testid=verdict]'), /accessory_power/);
-  assert.ok(watts.some((w) => w >= 2000 && w <= 3000), `a magnitude between 2000 and 3000 W among ${watts.join(', ')}`);
   assert.ok(Math.abs(gapAfter) < Math.abs(gapBefore), `gap ${gapBefore} -> ${gapAfter}`);
   const groups = await page.$$eval('[data-testid=where] tbody tr[data-group]', (trs) => trs.map((tr) => tr.dataset.group));
   assert.ok(groups.length >= 5, `${groups.length} where rows`);
@@ -462,9 +460,13 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /1 Hz copy/);
   assert.deepEqual(foreign.slice(before), []);
   await ctx.close();
+  // what the model found (the fixture injects a 2500 W accessory load)
+  assert.ok(verdictText.includes(`Verdict: ${tripVerdict} `), verdictText);
+  assert.equal(tripVerdict, 'accessory_power');
+  assert.ok(watts.some((w) => w >= 2000 && w <= 3000), `a magnitude between 2000 and 3000 W among ${watts.join(', ')}`);
 });
 
-test('the diagnosis share link opens in a fresh page with the same verdict, and survives a reload', async () => {
+test('the diagnosis share link opens in a fresh page with the same verdict, and survives a reload', async (t) => {
   const ctx0 = await context();
   const first = await open(ctx0);
   await diagnoseUpload(first, 'i3-2014', TRIP);
@@ -477,7 +479,8 @@ test('the diagnosis share link opens in a fresh page with the same verdict, and 
   assert.equal(await page.getAttribute('#main', 'data-view'), 'diagnose');
   assert.equal(await page.inputValue('[data-testid=vehicle-select]'), 'i3-2014');
   assert.match(await page.textContent('[data-testid=diagnosis]'), /from the 1 Hz copy in the link/);
-  assert.equal(await verdictName(page), tripVerdict);
+  const linkVerdict = await verdictName(page);
+  t.diagnostic(`from the upload: ${tripVerdict}; from the 1 Hz copy in the link: ${await page.textContent('[data-testid=verdict]')}`);
   assert.equal(await errorText(page), '');
   // sharing it again gives the same link (the compact copy is kept as it came)
   assert.equal(await shareUrl(page), tripLink);
@@ -486,8 +489,9 @@ test('the diagnosis share link opens in a fresh page with the same verdict, and 
   await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
   await diagDone(page);
   assert.match(await page.textContent('[data-testid=diagnosis]'), /from the 1 Hz copy saved in this browser/);
-  assert.equal(await verdictName(page), tripVerdict);
+  assert.equal(await verdictName(page), linkVerdict, 'the same copy, the same verdict');
   await ctx.close();
+  assert.equal(linkVerdict, tripVerdict, 'the verdict from the link is the one of the upload');
 });
 
 test('a measured trip without an energy channel: a message naming the file, the page keeps working', async () => {
