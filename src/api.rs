@@ -201,6 +201,17 @@ pub struct DiagnoseRequest {
     pub calibrate_file: Option<String>,
     #[serde(default)]
     pub validate_file: Option<String>,
+    /// Route files a component measurement may name (the page passes its
+    /// bundled cycles), matched by file name without directory and `.csv`.
+    #[serde(default)]
+    pub routes: Vec<NamedText>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NamedText {
+    pub name: String,
+    pub text: String,
 }
 
 /// A trip as a share link carries it: 1 Hz, quantised (speed cm/s, grade
@@ -318,17 +329,14 @@ pub enum DiagnoseResponse {
     Table { diagnosis: Box<crate::diagnosis::table::TableDiagnosis> },
 }
 
-/// The bundled drive cycles a component table may name (by file name,
-/// e.g. `udds` or `../../cycles/udds.csv`).
-fn bundled_cycle(name: &str) -> Result<Route> {
-    let base = crate::io::route_name_from_file(name, "csv");
-    let text = match base.as_str() {
-        "udds" => include_str!("../routes/cycles/udds.csv"),
-        "hwfet" => include_str!("../routes/cycles/hwfet.csv"),
-        "us06" => include_str!("../routes/cycles/us06.csv"),
-        _ => return Err(Error::input(name, "in the page a component measurement may name the bundled cycles udds, hwfet and us06")),
-    };
-    route_csv::parse(&base, text)
+/// A route a component table names, from the files given with the request.
+fn given_route(routes: &[NamedText], name: &str) -> Result<Route> {
+    let key = crate::io::route_name_from_file(name, "csv");
+    let known: Vec<String> = routes.iter().map(|r| crate::io::route_name_from_file(&r.name, "csv")).collect();
+    match known.iter().position(|k| *k == key) {
+        Some(i) => Ok(parse_route_file(&routes[i].name, &routes[i].text)?.route),
+        None => Err(Error::input(name, format!("not among the routes given ({})", if known.is_empty() { "none".to_string() } else { known.join(", ") }))),
+    }
 }
 
 /// Diagnoses an uploaded measured trip (or component table) for a vehicle,
@@ -347,7 +355,7 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
     }
     let (text, _) = m::text_from_bytes(measured);
     if table::looks_like_table(&text) {
-        let (routes, rows) = table::parse_table(&req.measured_file, &text, &mut |n| bundled_cycle(n))?;
+        let (routes, rows) = table::parse_table(&req.measured_file, &text, &mut |n| given_route(&req.routes, n))?;
         let data = table::TableData::new(&req.measured_file, &adj.vehicle, routes, rows)?;
         return Ok(DiagnoseResponse::Table { diagnosis: Box::new(table::diagnose_table(&req.measured_file, &adj, &data)) });
     }

@@ -195,6 +195,8 @@ export class DiagnosisView {
     const notes = [];
     try {
       const req = { vehicle, measured_file: next.measured.file };
+      // A component table (`route,quantity,measured`) names drive cycles: give it the bundled ones.
+      if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
       if (next.validate) req.validate_file = next.validate.file;
       res = this.d.call('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
@@ -434,4 +436,24 @@ export class DiagnosisView {
       el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds} folds of the rows and scored on the rows left out.` }));
     if (d.calibration) this.extras(box, d); else this.notes(box, d.notes || []);
   }
+}
+
+/** Does the file start (after `#` comments) with the component-table header? Only routes the file, computes nothing. */
+function looksLikeTable(bytes) {
+  const head = new TextDecoder('latin1').decode(bytes.subarray(0, 4096));
+  const first = head.split(/\r?\n/).map((l) => l.trim()).find((l) => l && !l.startsWith('#')) || '';
+  return /^route\s*,\s*quantity\s*,\s*measured/.test(first);
+}
+
+let cycles = null;
+/** The bundled drive cycles a component table may name, as `{name, text}` (fetched once, cached offline). */
+async function bundledCycles() {
+  if (!cycles) {
+    cycles = await Promise.all(['udds.csv', 'hwfet.csv', 'us06.csv'].map(async (name) => {
+      const res = await fetch('routes/' + name);
+      if (!res.ok) throw new Error(`routes/${name}: ${res.status}`);
+      return { name, text: await res.text() };
+    }));
+  }
+  return cycles;
 }

@@ -404,6 +404,10 @@ test('a panic inside the model becomes a message, and a fresh module instance wo
 // ---------------------------------------------------------------- the diagnosis view
 
 const TRIP = path.join(FIX, 'i3-udds-heater-2500w.csv'); // ecoroute synth i3-2014, UDDS, accessory_power=2500 W, seed 3, reduced to 1 Hz
+// The same car without any effect on HWFET (ecoroute synth i3-2014, seed 5, reduced to 1 Hz): the
+// model is calibrated on it first, as docs/diagnosis.md does (uncalibrated, the thesis' i3 model
+// is 57 % above this car, which buries a 2.5 kW heater).
+const CALIB = path.join(FIX, 'i3-hwfet-calibration.csv');
 const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
 const LEAF_TABLE = path.join(ROOT, 'routes/measured/thesis/leaf-2013-tables-4-1-4-2.csv');
 
@@ -413,9 +417,10 @@ const verdictName = (page) => page.textContent('[data-testid=verdict] .verdict-n
 /** Every `magnitude ± uncertainty W…` shown in the candidates table, as numbers. */
 const wattMagnitudes = async (page) => [...(await page.textContent('[data-testid=candidates]')).matchAll(/(-?[\d,]+(?:\.\d+)?) ± [\d,.]+ W\b/g)].map((m) => number(m[1]));
 
-async function diagnoseUpload(page, vehicle, file) {
+async function diagnoseUpload(page, vehicle, file, calibration) {
   await page.selectOption('[data-testid=vehicle-select]', vehicle);
   await page.click('[data-testid=tab-diagnose]');
+  if (calibration) await page.setInputFiles('[data-testid=calibrate-upload]', calibration);
   await page.setInputFiles('[data-testid=measured-upload]', file);
   await diagDone(page);
 }
@@ -427,7 +432,7 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   const page = await open(ctx);
   await page.waitForSelector('[data-testid=ranking] > *');
   const routes = await names(page);
-  await diagnoseUpload(page, 'i3-2014', TRIP);
+  await diagnoseUpload(page, 'i3-2014', TRIP, CALIB);
   assert.equal(await errorText(page), '');
   const tripVerdict = await verdictName(page);
   const verdictText = await page.textContent('[data-testid=verdict]');
@@ -469,7 +474,7 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
 test('the diagnosis share link opens in a fresh page with the same verdict, and survives a reload', async (t) => {
   const ctx0 = await context();
   const first = await open(ctx0);
-  await diagnoseUpload(first, 'i3-2014', TRIP);
+  await diagnoseUpload(first, 'i3-2014', TRIP, CALIB);
   const tripVerdict = await verdictName(first);
   const tripLink = await shareUrl(first);
   await ctx0.close();
