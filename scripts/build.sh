@@ -8,16 +8,22 @@ ensure_wasm_target
 ensure_wasm_bindgen
 ensure_node_modules
 
+# Two modules: the route comparison (loaded with the page) and the diagnosis
+# view (loaded when that view is first opened), so the first load stays small.
 cargo build --profile wasm --lib --target wasm32-unknown-unknown
+cargo build --profile wasm --lib --target wasm32-unknown-unknown --features diagnose-module --target-dir target/wasm-diagnose
 rm -rf dist
-mkdir -p dist/pkg
+mkdir -p dist/pkg dist/pkg-diagnose
 wasm-bindgen --target web --no-typescript --out-dir dist/pkg target/wasm32-unknown-unknown/wasm/ecoroute.wasm
+wasm-bindgen --target web --no-typescript --out-dir dist/pkg-diagnose target/wasm-diagnose/wasm32-unknown-unknown/wasm/ecoroute.wasm
 # npm's binaryen, never Debian's (v108 writes wasm that fails to load).
-node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals dist/pkg/ecoroute_bg.wasm -o dist/pkg/ecoroute_bg.wasm
+for m in dist/pkg/ecoroute_bg.wasm dist/pkg-diagnose/ecoroute_bg.wasm; do
+  node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals "$m" -o "$m"
+done
 cp -r web/. dist/
 # The bundled routes the page offers (listed in web/routes/index.json) come
 # from routes/, the one copy in the repository.
 for f in $(grep -o '"file": "[^"]*"' web/routes/index.json | cut -d'"' -f4); do
   if [ -f "routes/thesis/$f" ]; then cp "routes/thesis/$f" dist/routes/; else cp "routes/cycles/$f" dist/routes/; fi
 done
-echo "== dist/ built: $(du -sh dist | cut -f1); wasm $(wc -c < dist/pkg/ecoroute_bg.wasm) bytes, gzipped $(gzip -9c dist/pkg/ecoroute_bg.wasm | wc -c) bytes"
+echo "== dist/ built: $(du -sh dist | cut -f1); wasm $(wc -c < dist/pkg/ecoroute_bg.wasm) bytes, gzipped $(gzip -9c dist/pkg/ecoroute_bg.wasm | wc -c) bytes; diagnosis module $(wc -c < dist/pkg-diagnose/ecoroute_bg.wasm) bytes, gzipped $(gzip -9c dist/pkg-diagnose/ecoroute_bg.wasm | wc -c) bytes"

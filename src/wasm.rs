@@ -4,6 +4,11 @@
 //! of `crate::Error`; a panic is recorded by the hook and can be read with
 //! `last_panic()` after the trap, so the page can report it and re-create the
 //! module.
+//!
+//! Two modules are built from this file: the route comparison's (default)
+//! and, with the `diagnose-module` feature, the diagnosis view's, which the
+//! page loads only when that view is opened (so the first page load stays
+//! small).
 
 use std::cell::RefCell;
 
@@ -46,18 +51,21 @@ fn err(e: crate::Error) -> JsError {
     JsError::new(&e.to_string())
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Every bundled vehicle: `[{id, name, powertrain, variants, spec}]`.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsError> {
     to_js(&api::preset_list().map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// One preset's spec, `id` or `id:variant`.
 #[wasm_bindgen]
 pub fn preset(id: &str) -> Result<JsValue, JsError> {
     to_js(&crate::presets::preset(id).map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Checks a vehicle spec; returns it normalised, or throws naming the field.
 #[wasm_bindgen]
 pub fn check_vehicle(spec: JsValue) -> Result<JsValue, JsError> {
@@ -66,6 +74,7 @@ pub fn check_vehicle(spec: JsValue) -> Result<JsValue, JsError> {
     to_js(&s)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Parses a vehicle JSON file's text.
 #[wasm_bindgen]
 pub fn parse_vehicle(file: &str, text: &str) -> Result<JsValue, JsError> {
@@ -74,12 +83,14 @@ pub fn parse_vehicle(file: &str, text: &str) -> Result<JsValue, JsError> {
     to_js(&s)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Parses an uploaded route file (CSV, GPX or route JSON).
 #[wasm_bindgen]
 pub fn parse_route(file: &str, text: &str) -> Result<JsValue, JsError> {
     to_js(&api::parse_route_file(file, text).map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Builds the nodes of a drawn route (`Profile`).
 #[wasm_bindgen]
 pub fn route_from_profile(profile: JsValue) -> Result<JsValue, JsError> {
@@ -87,6 +98,7 @@ pub fn route_from_profile(profile: JsValue) -> Result<JsValue, JsError> {
     to_js(&api::route_from_profile(&p).map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Simulates every route and ranks them (`EvaluateRequest` → `EvaluateResponse`).
 #[wasm_bindgen]
 pub fn evaluate(request: JsValue) -> Result<JsValue, JsError> {
@@ -94,6 +106,7 @@ pub fn evaluate(request: JsValue) -> Result<JsValue, JsError> {
     to_js(&api::evaluate(&req).map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Re-ranks summaries for a new weighting, without re-simulating.
 #[wasm_bindgen]
 pub fn rank(summaries: JsValue, weight: f64, objective: &str) -> Result<JsValue, JsError> {
@@ -102,6 +115,7 @@ pub fn rank(summaries: JsValue, weight: f64, objective: &str) -> Result<JsValue,
     to_js(&api::rank_summaries(&s, weight, o).map_err(err)?)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// A route as the project's route JSON text (for download).
 #[wasm_bindgen]
 pub fn route_to_json(route: JsValue) -> Result<String, JsError> {
@@ -109,6 +123,7 @@ pub fn route_to_json(route: JsValue) -> Result<String, JsError> {
     Ok(crate::io::route_json::write(&r))
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// A route as node CSV text (for download).
 #[wasm_bindgen]
 pub fn route_to_csv(route: JsValue) -> Result<String, JsError> {
@@ -116,6 +131,7 @@ pub fn route_to_csv(route: JsValue) -> Result<String, JsError> {
     Ok(crate::io::route_csv::write(&r))
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// The route with every `k`-th node (plus ends and stops) kept, for share links.
 #[wasm_bindgen]
 pub fn simplify_route(route: JsValue, k: usize) -> Result<JsValue, JsError> {
@@ -123,6 +139,7 @@ pub fn simplify_route(route: JsValue, k: usize) -> Result<JsValue, JsError> {
     to_js(&r.decimated(k))
 }
 
+#[cfg(feature = "diagnose-module")]
 /// Diagnoses a measured trip (or component table): `request` is a
 /// `DiagnoseRequest` (vehicle, file names), the files' bytes cross as
 /// `Uint8Array`s (UTF-8 or Latin-1 text).
@@ -132,6 +149,7 @@ pub fn diagnose(request: JsValue, measured: &[u8], calibrate: Option<Box<[u8]>>,
     to_js(&api::diagnose(&req, measured, calibrate.as_deref(), validate.as_deref()).map_err(err)?)
 }
 
+#[cfg(feature = "diagnose-module")]
 /// A shared (compact) trip back as measured-trip CSV bytes, to diagnose.
 #[wasm_bindgen]
 pub fn compact_trip_csv(compact: JsValue) -> Result<String, JsError> {
@@ -139,6 +157,7 @@ pub fn compact_trip_csv(compact: JsValue) -> Result<String, JsError> {
     c.to_csv().map_err(err)
 }
 
+#[cfg(not(feature = "diagnose-module"))]
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests
 /// check that a panic becomes a readable message (`last_panic`) and that a
 /// fresh module instance works afterwards, as the page's restart does.

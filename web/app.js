@@ -50,6 +50,35 @@ async function recreate() {
   recreating = null;
 }
 
+// The diagnosis view's own module, loaded when the view first needs it (the
+// route comparison's first load stays small); re-created after a trap.
+let diag = null;
+let diagLoading = null;
+function loadDiagnosis(fresh) {
+  diagLoading = (async () => {
+    const m = await import('./pkg-diagnose/ecoroute.js' + (fresh ? '?fresh=' + Date.now() : ''));
+    await m.default();
+    diag = m;
+  })();
+  diagLoading.catch(() => { diagLoading = null; });
+  return diagLoading;
+}
+async function callDiagnosis(name, ...args) {
+  if (!diag) await (diagLoading || loadDiagnosis(false));
+  try {
+    return diag[name](...args);
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      let msg = e.message;
+      try { msg = diag.last_panic() || msg; } catch { /* the module is gone */ }
+      diag = null;
+      loadDiagnosis(true);
+      throw new Error(`The diagnosis stopped with an internal error (${msg}). It has been restarted; your trips and vehicle are kept.`);
+    }
+    throw e instanceof Error ? e : new Error(String(e));
+  }
+}
+
 // ---------------------------------------------------------------- messages
 
 function showError(msg) {
@@ -389,6 +418,7 @@ const editor = new Editor($('#editor-panel'), {
 
 const diagView = new DiagnosisView({
   call: (name, ...args) => call(name, ...args),
+  callDiagnosis: (name, ...args) => callDiagnosis(name, ...args),
   spec: () => spec,
   vehicleName: () => (spec ? spec.name : ''),
   showError, clearError,

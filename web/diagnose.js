@@ -157,10 +157,10 @@ export class DiagnosisView {
       // The link's compact copies stay as they are (fixedCompact), so sharing again gives the same link.
       const m = shared.measured;
       if (m.kind === 'table') next.measured = { file: m.file, kind: 'table', text: m.text, bytes: enc.encode(m.text) };
-      else next.measured = { file: m.file, kind: 'trip', fixedCompact: m.compact, bytes: enc.encode(this.d.call('compact_trip_csv', m.compact)) };
+      else next.measured = { file: m.file, kind: 'trip', fixedCompact: m.compact, bytes: enc.encode(await this.d.callDiagnosis('compact_trip_csv', m.compact)) };
       for (const slot of ['calibrate', 'validate']) {
         const t = shared[slot];
-        if (t) next[slot] = { file: t.file, fixedCompact: t.compact, bytes: enc.encode(this.d.call('compact_trip_csv', t.compact)) };
+        if (t) next[slot] = { file: t.file, fixedCompact: t.compact, bytes: enc.encode(await this.d.callDiagnosis('compact_trip_csv', t.compact)) };
       }
     } catch (e) {
       this.failure = e.message;
@@ -199,7 +199,7 @@ export class DiagnosisView {
       if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
       if (next.validate) req.validate_file = next.validate.file;
-      res = this.d.call('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
+      res = await this.d.callDiagnosis('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
       for (const k of slots) if (next[k]?.fixedCompact) compacts[k] = next[k].fixedCompact;
       if (!compacts.measured && res.kind === 'trip') compacts.measured = res.compact;
       // The model gives the compact copy only of the measured trip: diagnose the
@@ -207,7 +207,7 @@ export class DiagnosisView {
       for (const slot of ['calibrate', 'validate']) {
         if (!next[slot] || compacts[slot]) continue;
         try {
-          const alone = this.d.call('diagnose', { vehicle, measured_file: next[slot].file }, next[slot].bytes);
+          const alone = await this.d.callDiagnosis('diagnose', { vehicle, measured_file: next[slot].file }, next[slot].bytes);
           if (alone.kind === 'trip') compacts[slot] = alone.compact;
         } catch (e) {
           notes.push(`The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${e.message}).`);
