@@ -335,45 +335,23 @@ pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> 
         .collect()
 }
 
-fn speed_band(v_mps: f64) -> &'static str {
-    let k = v_mps * 3.6;
-    if k < 30.0 {
-        "0–30 km/h"
-    } else if k < 60.0 {
-        "30–60 km/h"
-    } else if k < 90.0 {
-        "60–90 km/h"
-    } else {
-        "90+ km/h"
-    }
+/// The label of the band `x` falls in: `bands` are (upper edge, label) in
+/// increasing order, the last label takes the rest.
+fn band(x: f64, bands: &[(f64, &'static str)], last: &'static str) -> &'static str {
+    bands.iter().find(|(edge, _)| x < *edge).map_or(last, |(_, label)| label)
 }
 
+fn speed_band(v_mps: f64) -> &'static str {
+    band(v_mps * 3.6, &[(30.0, "0–30 km/h"), (60.0, "30–60 km/h"), (90.0, "60–90 km/h")], "90+ km/h")
+}
+
+/// ±0.2 m/s² is ANL's cruise (4.8.3).
 fn accel_band(a: f64) -> &'static str {
-    if a < -1.0 {
-        "< −1 m/s²"
-    } else if a < -0.2 {
-        "−1…−0.2 m/s²"
-    } else if a <= 0.2 {
-        "−0.2…0.2 m/s²"
-    } else if a <= 1.0 {
-        "0.2…1 m/s²"
-    } else {
-        "> 1 m/s²"
-    }
+    band(a, &[(-1.0, "< −1 m/s²"), (-0.2, "−1…−0.2 m/s²"), (0.2, "−0.2…0.2 m/s²"), (1.0, "0.2…1 m/s²")], "> 1 m/s²")
 }
 
 fn grade_band(g: f64) -> &'static str {
-    if g < -3.0 {
-        "< −3 %"
-    } else if g < -1.0 {
-        "−3…−1 %"
-    } else if g <= 1.0 {
-        "−1…1 %"
-    } else if g <= 3.0 {
-        "1…3 %"
-    } else {
-        "> 3 %"
-    }
+    band(g, &[(-3.0, "< −3 %"), (-1.0, "−3…−1 %"), (1.0, "−1…1 %"), (3.0, "1…3 %")], "> 3 %")
 }
 
 /// Drive regime of a step: idle, brake, cruise (|a| < 0.2 m/s², ANL's
