@@ -125,14 +125,19 @@ function sizes(dist) {
       else if (/\.(html|js|mjs|css|wasm|json)$/.test(e.name)) files.push(p);
     }
   })(dist);
-  const perFile = files.map((f) => ({ file: path.relative(dist, f), bytes: fs.statSync(f).size, gzip9_bytes: gzip9(f) }));
+  const all = files.map((f) => ({ file: path.relative(dist, f), bytes: fs.statSync(f).size, gzip9_bytes: gzip9(f) }));
+  // The diagnosis view's module (pkg-diagnose/) is loaded only when that view is opened.
+  const later = all.filter((f) => f.file.startsWith('pkg-diagnose/'));
+  const perFile = all.filter((f) => !f.file.startsWith('pkg-diagnose/'));
   return {
     wasm_bytes: fs.statSync(wasm).size,
     wasm_gzip9_bytes: gzip9(wasm),
     page_bytes: perFile.reduce((n, f) => n + f.bytes, 0),
     page_gzip9_bytes: perFile.reduce((n, f) => n + f.gzip9_bytes, 0),
-    page_note: 'every html/js/css/wasm/json file of dist/ (route CSVs excluded), each gzipped -9 on its own as a server would send it, summed',
+    page_note: 'every html/js/css/wasm/json file of dist/ loaded with the page (route CSVs and the on-demand diagnosis module excluded), each gzipped -9 on its own as a server would send it, summed',
+    diagnosis_module_gzip9_bytes: later.reduce((n, f) => n + f.gzip9_bytes, 0),
     files: perFile,
+    on_demand: later,
   };
 }
 
