@@ -157,7 +157,6 @@ pub fn compact_trip_csv(compact: JsValue) -> Result<String, JsError> {
     c.to_csv().map_err(err)
 }
 
-#[cfg(not(feature = "diagnose-module"))]
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests
 /// check that a panic becomes a readable message (`last_panic`) and that a
 /// fresh module instance works afterwards, as the page's restart does.

@@ -109,7 +109,9 @@ fn every_bad_input_gets_a_one_line_message() {
     for line in expected.lines().filter(|l| !l.trim().is_empty()) {
         let (file, want) = line.split_once('\t').unwrap();
         let path = format!("tests/bad_inputs/{file}");
-        let args: Vec<&str> = if file.ends_with(".json") {
+        let args: Vec<&str> = if file.starts_with("measured") {
+            vec!["diagnose", "--vehicle", "i3-2014", "--measured", &path]
+        } else if file.ends_with(".json") {
             vec!["simulate", "--vehicle", &path, "--route", "routes/cycles/udds.csv"]
         } else {
             vec!["simulate", "--vehicle", "camaro-bev", "--route", &path]
@@ -124,7 +126,7 @@ fn every_bad_input_gets_a_one_line_message() {
         assert!(!err.contains("panicked"), "{file}: {err}");
         n += 1;
     }
-    assert!(n >= 15);
+    assert!(n >= 20);
 }
 
 #[test]

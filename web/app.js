@@ -79,6 +79,16 @@ async function callDiagnosis(name, ...args) {
   }
 }
 
+// Test hook: with `?selftest` in the address the page offers a way to make
+// either model module trap on purpose, so the end-to-end tests can check the
+// restart; without it nothing is exposed.
+if (new URLSearchParams(location.search).has('selftest')) {
+  window.ecorouteSelfTest = {
+    panic: () => { try { call('self_test_panic'); } catch (e) { showError(e.message); } },
+    panicDiagnosis: async () => { try { await callDiagnosis('self_test_panic'); } catch (e) { showError(e.message); } },
+  };
+}
+
 // ---------------------------------------------------------------- messages
 
 function showError(msg) {

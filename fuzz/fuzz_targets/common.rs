@@ -21,10 +21,20 @@ pub fn check_route(route: &Route) {
     if route.nodes.len() > 5000 {
         return;
     }
+    let mut summaries = Vec::new();
     for id in ["camaro-bev", "camaro-conv", "camaro-phev", "insight-2010"] {
         let v = Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap();
         let res = simulate(&v, route, &SimOptions { record_trace: false, ..SimOptions::default() }).unwrap();
         finite(&res);
+        summaries.push(res.summary);
+    }
+    // Ranking the results at any weight: finite scores, ranks 1..n.
+    for w in [0.0, 0.37, 1.0] {
+        let ranked = ecoroute::rank::rank(&summaries, w, ecoroute::rank::Objective::Energy).unwrap();
+        assert!(ranked.iter().all(|r| r.score.is_finite()), "rank score not finite");
+        let mut ranks: Vec<usize> = ranked.iter().map(|r| r.rank as usize).collect();
+        ranks.sort();
+        assert_eq!(ranks.first().copied(), Some(1));
     }
 }
 

@@ -1,7 +1,8 @@
 //! Measured-trip parser: never panics on any bytes (UTF-8 or Latin-1);
 //! whatever it accepts has finite channels of equal length and strictly
 //! increasing time, and the diagnosis' preparation of it (route, windows)
-//! either works with finite energies or gives an error.
+//! either works with finite energies or gives an error; a short accepted trip
+//! is diagnosed in full (no NaN, no infinity anywhere in the report).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 
@@ -21,6 +22,27 @@ fuzz_target!(|data: &[u8]| {
         let v = ecoroute::Vehicle::from_spec(&ecoroute::presets::preset(id).unwrap()).unwrap();
         if let Ok(d) = ecoroute::diagnosis::TripData::new(&trip, &v) {
             assert!(d.measured_j.iter().all(|x| x.is_finite()));
+            // The whole diagnosis (≈1800 model runs) on short trips only, to keep the rate up.
+            if d.route.nodes.len() <= 300 {
+                let r = ecoroute::diagnosis::diagnose(&ecoroute::diagnosis::Adjusted::new(&v), &trip, None).unwrap();
+                let fin = |x: f64, what: &str| assert!(x.is_finite(), "{what} is {x}");
+                fin(r.measured_kj, "measured_kj");
+                fin(r.simulated_kj, "simulated_kj");
+                fin(r.gap_before_pct, "gap_before_pct");
+                fin(r.gap_after_pct, "gap_after_pct");
+                for w in &r.where_ {
+                    fin(w.residual_kj, "where.residual_kj");
+                    fin(w.gap_share_pct, "where.gap_share_pct");
+                }
+                for e in &r.effects {
+                    for p in &e.params {
+                        fin(p.magnitude, "effect magnitude");
+                        fin(p.uncertainty, "effect uncertainty");
+                    }
+                    fin(e.heldout_gap_after_pct, "effect heldout_gap_after_pct");
+                    fin(e.explained_pct, "effect explained_pct");
+                }
+            }
         }
     }
 });

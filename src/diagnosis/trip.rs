@@ -32,6 +32,11 @@ pub const GRADE_WINDOW_M: f64 = 150.0;
 /// synthetic check got worse; the windows are weighted equally.
 pub const RELATIVE_SIGMA: f64 = 0.0;
 pub const FLOOR_SIGMA: f64 = 0.1;
+/// Longest gap between two samples the diagnosis bridges, s: over a longer
+/// one the log is not continuous (speed would be interpolated across it).
+pub const MAX_SAMPLE_GAP_S: f64 = 60.0;
+/// Longest trip, s (a day; 8,640 windows).
+pub const MAX_TRIP_S: f64 = 86_400.0;
 /// Speeds below this are standstill (sensor noise at rest), m/s.
 pub const STANDSTILL_MPS: f64 = 0.1;
 
@@ -180,6 +185,16 @@ impl TripData {
         let t_end = trip.time_s[n - 1] - trip.time_s[0];
         if t_end < 3.0 * WINDOW_S * N_FOLDS as f64 {
             return Err(Error::input(ctx, format!("the trip lasts {t_end:.0} s; the diagnosis needs at least {:.0} s", 3.0 * WINDOW_S * N_FOLDS as f64)));
+        }
+        if t_end > MAX_TRIP_S {
+            return Err(Error::input(ctx, format!("the trip lasts {t_end:.0} s; the diagnosis takes trips of up to {MAX_TRIP_S:.0} s (a day): split it")));
+        }
+        if let Some(k) = trip.time_s.windows(2).position(|w| w[1] - w[0] > MAX_SAMPLE_GAP_S) {
+            let (a, b) = (trip.time_s[k], trip.time_s[k + 1]);
+            return Err(Error::input(
+                ctx,
+                format!("samples {} and {} (t = {a} s and {b} s) are {:.0} s apart; the diagnosis needs a continuous log (gaps up to {MAX_SAMPLE_GAP_S:.0} s): split the trip there", k + 1, k + 2, b - a),
+            ));
         }
         let (channel, power, mut notes) = measured_power(trip, v)?;
         notes.extend(trip.notes.iter().cloned());

@@ -441,7 +441,7 @@ fn build(file: &str, text: &str, cruise_mps: Option<f64>) -> Result<GpxRoute> {
         let Some(_) = cruise_mps else {
             let have = if timed.len() == 1 { format!(" (only 1 of {n_read} points has one)") } else { String::new() };
             return Err(Error::input(file, format!(
-                "GPX has no <time> on its points{have}: speed cannot be derived; give a constant cruising speed instead (parse_with_speed), which drives the track at that speed with stops at the start and end")));
+                "GPX has no <time> on its points{have}: speed cannot be derived from it; export the track with timestamps (GPS loggers and most apps record them), or give the route as a CSV")));
         };
         clean_untimed(file, &g.points, &mut notes)?
     };

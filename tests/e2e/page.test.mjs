@@ -688,6 +688,71 @@ test('a trip too long for a link is left out of it, says so, and survives a relo
   await ctx.close();
 });
 
+// ---------------------------------------------------------------- the bad-input corpus and restarts
+
+test('every file of the bad-input corpus is refused in the page with its message; routes and vehicle kept', async (t) => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  const routes = await names(page);
+  const vehicle = await page.inputValue('[data-testid=vehicle-select]');
+  const dir = path.join(ROOT, 'tests/bad_inputs');
+  const lines = fs.readFileSync(path.join(dir, 'expected.txt'), 'utf8').split('\n').filter((l) => l.trim());
+  let n = 0;
+  for (const line of lines) {
+    const [file, want] = line.split('\t');
+    let input = '[data-testid=route-upload]';
+    if (file.startsWith('vehicle')) input = '#vehicle-file';
+    if (file.startsWith('measured')) {
+      await page.click('[data-testid=tab-diagnose]');
+      input = '[data-testid=measured-upload]';
+    }
+    if (await errorText(page)) await page.click('[data-testid=error] button');
+    await page.setInputFiles(input, path.join(dir, file));
+    await page.waitForFunction(() => document.querySelector('[data-testid=error]').textContent.length > 0, null, { timeout: 20000 });
+    const err = (await errorText(page)).replace(/Dismiss$/, '');
+    assert.ok(err.includes(want), `${file}: "${err}" does not contain "${want}"`);
+    assert.ok(err.includes(file), `${file}: the message does not name the file: ${err}`);
+    assert.ok(!/panicked|internal error/.test(err), `${file}: ${err}`);
+    if (file.startsWith('measured')) await page.click('[data-testid=tab-compare]');
+    assert.deepEqual(await names(page), routes, `${file}: the routes are kept`);
+    n++;
+  }
+  t.diagnostic(`${n} bad inputs refused in the page`);
+  assert.ok(n >= 20);
+  assert.equal(await page.inputValue('[data-testid=vehicle-select]'), vehicle);
+  // the page still computes
+  await page.selectOption('[data-testid=vehicle-select]', 'camaro-conv');
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid=ranking] > *').length >= 2);
+  await ctx.close();
+});
+
+test('a trap inside either model module becomes a message, the module is re-created and the page keeps working', async () => {
+  const ctx = await context();
+  const page = await open(ctx, '?selftest');
+  await page.waitForSelector('[data-testid=ranking] > *');
+  const routes = await names(page);
+  await page.evaluate(() => window.ecorouteSelfTest.panic());
+  assert.match(await errorText(page), /internal error in the model: self-test panic.*restarted/s);
+  assert.deepEqual(await names(page), routes, 'routes kept');
+  // the re-created module computes: switch vehicle, the ranking is redrawn
+  await page.click('[data-testid=error] button');
+  await page.selectOption('[data-testid=vehicle-select]', 'camaro-conv');
+  await page.waitForFunction(() => document.querySelectorAll('[data-testid=ranking] > *').length >= 2);
+  assert.equal(await errorText(page), '');
+  // the diagnosis module too
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.evaluate(() => window.ecorouteSelfTest.panicDiagnosis());
+  await page.waitForFunction(() => /restarted/.test(document.querySelector('[data-testid=error]').textContent));
+  await page.click('[data-testid=error] button');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.equal(await verdictName(page), 'accessory_power');
+  await ctx.close();
+});
+
 test('no request went to any other host, no dialog fired, no script error', () => {
   assert.deepEqual(foreign, []);
   assert.deepEqual(pageErrors, []);
