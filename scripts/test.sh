@@ -7,7 +7,7 @@
 #  4. the page: dist/ is built and driven end to end in headless Chromium;
 #  5. a smoke run of each benchmark (bench/run.sh does the measuring);
 #  6. every fuzz target over its corpus (scripts/fuzz.sh --replay), then
-#     20 s of exploring each (a crash fails the run).
+#     30 s of exploring each (a crash fails the run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib.sh
@@ -38,9 +38,9 @@ node bench/browser/bench.mjs --out target/bench-smoke-browser.json --quick --rep
 bash bench/fastsim/run.sh --out target/bench-smoke-fastsim.json --quick > /dev/null
 python3 bench/report.py --criterion target/criterion --browser target/bench-smoke-browser.json --fastsim target/bench-smoke-fastsim.json --out target/bench-smoke-performance.md --quick
 
-echo "== fuzz corpora replayed once (deterministic), then 20 s of exploring per target"
+echo "== fuzz corpora replayed once (deterministic), then 30 s of exploring per target"
 bash scripts/fuzz.sh --replay 2>&1 | grep '^fuzz:'
-bash scripts/fuzz.sh 20 2>&1 | grep '^fuzz:'
+bash scripts/fuzz.sh 30 2>&1 | grep '^fuzz:'
 
 e2e_pass=$(awk '/^# pass /{print $3}' "$log.e2e" | tail -1)
 e2e_fail=$(awk '/^# fail /{print $3}' "$log.e2e" | tail -1)

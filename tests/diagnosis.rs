@@ -195,3 +195,33 @@ fn component_tables_parse_and_name_bad_lines() {
     assert!(table::looks_like_table("# c\nroute,quantity,measured_kwh\n"));
     assert!(!table::looks_like_table("time_s,speed_mps\n"));
 }
+
+#[test]
+fn a_compact_trip_round_trips_through_its_csv() {
+    // The share link's 1 Hz copy keeps every second's energy (the page keeps
+    // the copy as it came, so a re-shared link is the same; compacting a copy
+    // again averages neighbouring seconds once more and is not the identity).
+    let v = vehicle("i3-2014");
+    let csv = model_trip_csv(&v, &cycle("udds"), &[(EffectKind::AccessoryPower, 1500.0)]);
+    let trip = measured::parse("model-trip.csv", &csv).unwrap();
+    let c = ecoroute::api::CompactTrip::from_trip(&trip, &v).unwrap();
+    let text = c.to_csv().unwrap();
+    let back = ecoroute::api::CompactTrip::from_trip(&measured::parse("model-trip.csv", &text).unwrap(), &v).unwrap();
+    assert_eq!(back.speed_cmps.len(), c.speed_cmps.len());
+    let sum = |x: &[i64]| x.iter().sum::<i64>() as f64;
+    assert!((sum(&back.battery_dw) - sum(&c.battery_dw)).abs() < 0.005 * sum(&c.battery_dw).abs());
+    // …and the diagnosis of the copy is the diagnosis of the original.
+    let a = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
+    let b = diagnose(&Adjusted::new(&v), &measured::parse("copy.csv", &text).unwrap(), None).unwrap();
+    assert_eq!(a.verdict, b.verdict);
+    assert!((a.measured_kj - b.measured_kj).abs() < 0.005 * a.measured_kj.abs(), "{} vs {}", a.measured_kj, b.measured_kj);
+}
+
+#[test]
+fn every_preset_round_trips_through_its_json() {
+    for spec in presets::all().unwrap() {
+        let text = serde_json::to_string_pretty(&spec).unwrap();
+        let back = ecoroute::vehicle::parse_spec("x.json", &text).unwrap();
+        assert_eq!(back, spec, "{}", spec.id);
+    }
+}
