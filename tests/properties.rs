@@ -477,8 +477,7 @@ proptest! {
 
     /// 5b. Route CSV: parse(write(r)) == r; `write` puts the name in a
     /// `# name:` comment with newlines replaced by spaces. The name is
-    /// compared without leading/trailing white space: `parse` trims the
-    /// comment and `write` does not protect it (a bug, see
+    /// exact (names with outer white space are written quoted; see
     /// `route_csv_round_trips_names_with_outer_spaces` below).
     #[test]
     fn route_csv_round_trips(route in io_route()) {
@@ -488,7 +487,7 @@ proptest! {
         let back = back.unwrap();
         prop_assert_eq!(&back.nodes, &route.nodes, "{}", text);
         let expected = route.name.replace(['\n', '\r'], " ");
-        prop_assert_eq!(back.name.as_str(), expected.trim(), "{}", text);
+        prop_assert_eq!(back.name.as_str(), expected.as_str(), "{}", text);
     }
 }
 
@@ -496,9 +495,9 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 128, failure_persistence: None, ..ProptestConfig::default() })]
 
     /// 5c. The exact CSV round trip `write`'s doc promises, for names that
-    /// begin or end with white space (the case 5b leaves out).
+    /// begin or end with white space (written quoted since this test found
+    /// that a plain `# name:` value lost it).
     #[test]
-    #[ignore = "bug: route_csv::parse trims the `# name:` value, so a name with leading/trailing white space (e.g. \" \") does not survive write → parse"]
     fn route_csv_round_trips_names_with_outer_spaces(
         route in io_route(),
         pad in prop_oneof![Just(" "), Just("\t"), Just("\u{a0}"), Just("\u{3000}")],

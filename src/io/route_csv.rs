@@ -73,7 +73,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
         if let Some(c) = line.strip_prefix('#') {
             if let Some(n) = c.trim().strip_prefix("name:") {
                 if name.is_none() {
-                    name = Some(n.trim().to_string());
+                    name = Some(unquote(n.trim()));
                 }
             }
             continue;
@@ -206,11 +206,40 @@ fn grade_column(rows: &[(usize, Vec<f64>)], grade: Option<usize>, elev: Option<(
 }
 
 
+/// A `# name:` value: `"…"` (with `\"` and `\\` escapes) keeps outer white
+/// space, which a plain value loses to trimming.
+fn unquote(v: &str) -> String {
+    match v.strip_prefix('"').and_then(|x| x.strip_suffix('"')) {
+        Some(inner) if v.len() >= 2 => {
+            let mut out = String::with_capacity(inner.len());
+            let mut chars = inner.chars();
+            while let Some(c) = chars.next() {
+                if c == '\\' {
+                    if let Some(n) = chars.next() {
+                        out.push(n);
+                    }
+                } else {
+                    out.push(c);
+                }
+            }
+            out
+        }
+        _ => v.to_string(),
+    }
+}
+
 /// Writes a route in node form; `parse(write(r))` gives back `r`.
 pub fn write(route: &Route) -> String {
     let mut s = String::with_capacity(route.nodes.len() * 40 + 64);
     s.push_str("# name: ");
-    s.push_str(&route.name.replace(['\n', '\r'], " "));
+    let name = route.name.replace(['\n', '\r'], " ");
+    if name != name.trim() || name.starts_with('"') {
+        s.push('"');
+        s.push_str(&name.replace('\\', "\\\\").replace('"', "\\\""));
+        s.push('"');
+    } else {
+        s.push_str(&name);
+    }
     s.push('\n');
     s.push_str("distance_m,speed_mps,grade_pct,idle_s\n");
     for n in &route.nodes {
