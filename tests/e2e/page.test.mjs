@@ -753,6 +753,38 @@ test('a trap inside either model module becomes a message, the module is re-crea
   await ctx.close();
 });
 
+test('offline: after one visit the page ranks and diagnoses with the server gone', async () => {
+  // A server of its own, closed mid-test: a real loss of the network, not an emulation.
+  const own = await serve(DIST);
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await ctx.newPage();
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  await page.goto(own.url);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  const routes = await names(page);
+  // The service worker has installed (its cache holds the page, both model modules and the routes).
+  const cached = await page.evaluate(async () => {
+    await navigator.serviceWorker.ready;
+    const c = await caches.open((await caches.keys()).find((k) => k.startsWith('ecoroute-')));
+    return (await c.keys()).map((r) => new URL(r.url).pathname);
+  });
+  for (const f of ['/pkg/ecoroute_bg.wasm', '/pkg-diagnose/ecoroute_bg.wasm', '/diagnose.js', '/routes/udds.csv']) assert.ok(cached.includes(f), `${f} cached (${cached.length} entries)`);
+  await own.close();
+  await page.reload();
+  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
+  await page.waitForSelector('[data-testid=ranking] > *');
+  assert.deepEqual(await names(page), routes, 'the same comparison, offline');
+  // The diagnosis module comes from the cache too.
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.equal(await verdictName(page), 'accessory_power');
+  await ctx.close();
+});
+
+
 test('no request went to any other host, no dialog fired, no script error', () => {
   assert.deepEqual(foreign, []);
   assert.deepEqual(pageErrors, []);
