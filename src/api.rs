@@ -281,15 +281,7 @@ impl CompactTrip {
         // Mean power over each second of the measured channel(s), so the
         // energy is kept; speed and grade as the model drove them.
         let per_second = |series: &[f64]| -> Vec<i64> {
-            let cum = {
-                let mut acc = 0.0;
-                let mut out = vec![0.0];
-                for k in 1..t_raw.len() {
-                    acc += 0.5 * (series[k] + series[k - 1]) * (t_raw[k] - t_raw[k - 1]);
-                    out.push(acc);
-                }
-                out
-            };
+            let cum = crate::diagnosis::trip::cumulative(&t_raw, series);
             (0..=end).map(|k| {
                 let (a, b) = ((k as f64 - 0.5).max(0.0), (k as f64 + 0.5).min(end as f64));
                 let e = crate::diagnosis::trip::interp(&t_raw, &cum, b) - crate::diagnosis::trip::interp(&t_raw, &cum, a);
@@ -306,14 +298,7 @@ impl CompactTrip {
             c.battery_dw = per_second(b);
         }
         if let Some(f) = &trip.fuel {
-            let fuel = v.fuel().ok_or_else(|| Error::input(&trip.file, "fuel measured but the vehicle has no engine"))?.properties();
-            let j_per_g = fuel.lhv_kwh_per_kg * 3.6e6 / 1000.0;
-            let g_per_cc = fuel.density_kg_per_gal / crate::units::L_PER_GAL;
-            let w: Vec<f64> = match f {
-                crate::io::measured::FuelChannel::PowerW(w) => w.clone(),
-                crate::io::measured::FuelChannel::MassGps(g) => g.iter().map(|x| x * j_per_g).collect(),
-                crate::io::measured::FuelChannel::VolumeCcps(cc) => cc.iter().map(|x| x * g_per_cc * j_per_g).collect(),
-            };
+            let w = crate::diagnosis::trip::fuel_power_w(f, v).ok_or_else(|| Error::input(&trip.file, "fuel measured but the vehicle has no engine"))?;
             c.fuel_dw = per_second(&w);
         }
         Ok(c)

@@ -49,6 +49,23 @@ fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> Stri
     out
 }
 
+/// Every figure of a diagnosis is finite (serde_json would write a NaN as
+/// `null`, which a text search cannot tell from an absent optional value).
+fn assert_finite(d: &ecoroute::diagnosis::Diagnosis) {
+    let mut xs = vec![d.measured_kj, d.simulated_kj, d.gap_before_pct, d.gap_after_pct, d.duration_s, d.distance_m];
+    for w in &d.where_ {
+        xs.extend([w.time_s, w.measured_kj, w.simulated_kj, w.residual_kj, w.gap_share_pct, w.residual_after_kj]);
+    }
+    for e in &d.effects {
+        xs.extend([e.explained_pct, e.heldout_gap_after_pct, e.fit_improvement_pct, e.cv_rmse_kj, e.score_rel]);
+        xs.extend(e.params.iter().flat_map(|p| [p.magnitude, p.uncertainty]));
+    }
+    for s in [&d.windows.end_time_s, &d.windows.end_distance_m, &d.windows.measured_kj, &d.windows.simulated_kj, &d.windows.corrected_kj] {
+        xs.extend(s.iter().copied());
+    }
+    assert!(xs.iter().all(|x| x.is_finite()), "non-finite figure in the diagnosis of {}", d.trip);
+}
+
 #[test]
 fn neutral_values_leave_the_model_as_it_is() {
     let r = cycle("udds");
@@ -132,9 +149,7 @@ fn an_effect_put_into_the_model_is_found_with_its_magnitude() {
         let p = best.params.iter().find(|p| p.name == e.name()).unwrap();
         assert!((p.magnitude - x).abs() <= tol * x.abs(), "{id} {c} {}: fitted {} vs {x}", e.name(), p.magnitude);
         assert!(d.gap_after_pct.abs() < 0.25 * d.gap_before_pct.abs(), "{id} {c}: gap {} -> {}", d.gap_before_pct, d.gap_after_pct);
-        // Nothing in the report is NaN or infinite.
-        let json = serde_json::to_string(&d).unwrap();
-        assert!(!json.contains("null") || json.contains("\"mean_ambient_c\":null"), "unexpected null in {json:.300}");
+        assert_finite(&d);
     }
 }
 

@@ -418,10 +418,6 @@ fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64]) -> Ve
     out
 }
 
-fn param_reports(effects: &[(EffectKind, f64)]) -> Vec<ParamReport> {
-    effects.iter().map(|&(e, x)| ParamReport { name: e.name().into(), magnitude: x, unit: e.unit().into(), uncertainty: 0.0, at_bound: false }).collect()
-}
-
 /// Simulated fuel energy of a trip (bounds the cold-start penalty), kJ.
 fn fuel_kj(trip: &TripData, adj: &Adjusted) -> f64 {
     if trip.channel == Channel::Battery {
@@ -484,11 +480,6 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
         let sel = select_with(&data, &adj, fuel_kj(&data, &adj), true);
         gap_before.get_or_insert(sel.gap_before_pct);
         gap_after = sel.gap_before_pct;
-        if std::env::var("ECOROUTE_DEBUG").is_ok() {
-            for c in sel.ranked.iter().take(6) {
-                eprintln!("stage: {} {:?} score_rel {:.3}", c.name(), c.params.iter().map(|p| p.value).collect::<Vec<_>>(), c.score / sel.baseline.score);
-            }
-        }
         let Some(i) = sel.chosen else { break };
         let c = &sel.ranked[i];
         gap_after = gap_pct(m_sum, c.heldout_sim.iter().sum());
@@ -581,9 +572,4 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         validation,
         notes,
     })
-}
-
-#[doc(hidden)]
-pub fn _param_reports(effects: &[(EffectKind, f64)]) -> Vec<ParamReport> {
-    param_reports(effects)
 }

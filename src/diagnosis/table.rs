@@ -137,7 +137,7 @@ impl Observer for TableData {
                 if m.quantity.starts_with("fuel") {
                     for &(e, val) in post {
                         match e {
-                            // Spread over the routes in proportion to their fuel.
+                            // Split equally over the routes (a table has one fuel row per route).
                             EffectKind::ColdStart => x += val * 1000.0 / self.routes.len() as f64,
                             EffectKind::FuelCutoff => x -= val * row(r, "fuel").map_or(0.0, |f| f.1),
                             _ => {}

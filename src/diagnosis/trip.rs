@@ -81,25 +81,26 @@ pub struct TripData {
     pub mean_ambient_c: Option<f64>,
 }
 
+/// A fuel channel as chemical power, W, with the vehicle's fuel (Table 3-11:
+/// lower heating value and density); None if the vehicle has no engine.
+pub fn fuel_power_w(f: &FuelChannel, v: &Vehicle) -> Option<Vec<f64>> {
+    let p = v.fuel()?.properties();
+    let j_per_g = p.lhv_kwh_per_kg * 3.6e6 / 1000.0;
+    Some(match f {
+        FuelChannel::PowerW(w) => w.clone(),
+        FuelChannel::MassGps(g) => g.iter().map(|x| x * j_per_g).collect(),
+        FuelChannel::VolumeCcps(c) => {
+            let g_per_cc = p.density_kg_per_gal / crate::units::L_PER_GAL;
+            c.iter().map(|x| x * g_per_cc * j_per_g).collect()
+        }
+    })
+}
+
 /// Power of the measured channel at every raw sample, W.
 fn measured_power(trip: &MeasuredTrip, v: &Vehicle) -> Result<(Channel, Vec<f64>, Vec<String>)> {
     let mut notes = Vec::new();
-    let fuel_w = |f: &FuelChannel| -> Option<Vec<f64>> {
-        let fuel = v.fuel()?;
-        let p = fuel.properties();
-        let j_per_g = p.lhv_kwh_per_kg * 3.6e6 / 1000.0;
-        Some(match f {
-            FuelChannel::PowerW(w) => w.clone(),
-            FuelChannel::MassGps(g) => g.iter().map(|x| x * j_per_g).collect(),
-            FuelChannel::VolumeCcps(c) => {
-                // Density of the vehicle's fuel (Table 3-11), g per cm³.
-                let g_per_cc = p.density_kg_per_gal * 1000.0 / (crate::units::L_PER_GAL * 1000.0);
-                c.iter().map(|x| x * g_per_cc * j_per_g).collect()
-            }
-        })
-    };
     let batt = trip.battery_power_w.clone();
-    let fuel = trip.fuel.as_ref().and_then(fuel_w);
+    let fuel = trip.fuel.as_ref().and_then(|f| fuel_power_w(f, v));
     let ctx = trip.file.as_str();
     match v.kind {
         PowertrainKind::Bev => match batt {
@@ -126,7 +127,7 @@ fn measured_power(trip: &MeasuredTrip, v: &Vehicle) -> Result<(Channel, Vec<f64>
 }
 
 /// Cumulative trapezoidal integral.
-fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
+pub fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(t.len());
     let mut acc = 0.0;
     for k in 0..t.len() {
