@@ -26,4 +26,13 @@ cp -r web/. dist/
 for f in $(grep -o '"file": "[^"]*"' web/routes/index.json | cut -d'"' -f4); do
   if [ -f "routes/thesis/$f" ]; then cp "routes/thesis/$f" dist/routes/; else cp "routes/cycles/$f" dist/routes/; fi
 done
+# The vehicle presets the page offers (web/presets/index.json) are data, not
+# code: fetched like the routes, from presets/, the one copy (the CLI compiles
+# the same files in); bundled into one file so the page needs one request.
+node -e '
+  const fs = require("fs");
+  const files = JSON.parse(fs.readFileSync("web/presets/index.json", "utf8")).presets;
+  const all = files.map((f) => ({ file: "presets/" + f, text: fs.readFileSync("presets/" + f, "utf8") }));
+  fs.writeFileSync("dist/presets/all.json", JSON.stringify({ presets: all }));
+'
 echo "== dist/ built: $(du -sh dist | cut -f1); wasm $(wc -c < dist/pkg/ecoroute_bg.wasm) bytes, gzipped $(gzip -9c dist/pkg/ecoroute_bg.wasm | wc -c) bytes; diagnosis module $(wc -c < dist/pkg-diagnose/ecoroute_bg.wasm) bytes, gzipped $(gzip -9c dist/pkg-diagnose/ecoroute_bg.wasm | wc -c) bytes"

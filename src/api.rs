@@ -31,18 +31,24 @@ pub struct PresetInfo {
 }
 
 pub fn preset_list() -> Result<Vec<PresetInfo>> {
-    presets::all()?
-        .into_iter()
-        .map(|spec| {
-            Ok(PresetInfo {
-                id: spec.id.clone(),
-                name: spec.name.clone(),
-                powertrain: spec.powertrain,
-                variants: spec.variants.as_ref().map(|v| v.keys().cloned().collect()).unwrap_or_default(),
-                spec,
-            })
-        })
-        .collect()
+    presets::all()?.into_iter().map(Ok).map(|s| s.map(preset_info_of)).collect()
+}
+
+fn preset_info_of(spec: VehicleSpec) -> PresetInfo {
+    PresetInfo {
+        id: spec.id.clone(),
+        name: spec.name.clone(),
+        powertrain: spec.powertrain,
+        variants: spec.variants.as_ref().map(|v| v.keys().cloned().collect()).unwrap_or_default(),
+        spec,
+    }
+}
+
+/// One preset file (as the page fetches it from `presets/`), checked.
+pub fn preset_info(file: &str, text: &str) -> Result<PresetInfo> {
+    let spec = crate::vehicle::parse_spec(file, text)?;
+    Vehicle::from_spec(&spec).map_err(|e| Error::input(file, e.to_string()))?;
+    Ok(preset_info_of(spec))
 }
 
 /// A parsed route as the page keeps it.
@@ -67,13 +73,23 @@ fn route_out(route: Route, outline: Vec<[f64; 2]>, notes: Vec<String>) -> RouteO
 /// Parses an uploaded route file: CSV (node or time form), GPX or the
 /// project's route JSON, by extension and then by content.
 pub fn parse_route_file(file: &str, text: &str) -> Result<RouteOut> {
-    let lower = file.to_ascii_lowercase();
-    let head = text.trim_start_matches('\u{feff}').trim_start();
-    if lower.ends_with(".gpx") || head.starts_with("<?xml") || head.starts_with("<gpx") {
+    if looks_like_gpx(file, text) {
         let g = crate::io::gpx::parse(file, text)?;
         return Ok(route_out(g.route, g.outline, g.notes));
     }
-    if lower.ends_with(".json") || head.starts_with('{') {
+    parse_route_text(file, text)
+}
+
+/// Whether a route file is GPX (by name, or by an XML start).
+pub fn looks_like_gpx(file: &str, text: &str) -> bool {
+    let head = text.trim_start_matches('\u{feff}').trim_start();
+    file.to_ascii_lowercase().ends_with(".gpx") || head.starts_with("<?xml") || head.starts_with("<gpx")
+}
+
+/// A route CSV or route JSON file (every format but GPX).
+pub fn parse_route_text(file: &str, text: &str) -> Result<RouteOut> {
+    let head = text.trim_start_matches('\u{feff}').trim_start();
+    if file.to_ascii_lowercase().ends_with(".json") || head.starts_with('{') {
         return Ok(route_out(crate::io::route_json::parse(file, text)?, Vec::new(), Vec::new()));
     }
     Ok(route_out(route_csv::parse(file, text)?, Vec::new(), Vec::new()))
@@ -116,6 +132,33 @@ pub struct Series {
     /// PHEV mode: 0 CD, 1 Engine Loading, 2 Engine Efficiency; -1 none.
     pub mode: Vec<i8>,
     pub engine_rpm: Vec<f64>,
+}
+
+impl Series {
+    /// The channels in the order `pack` writes them.
+    pub const CHANNELS: [&'static str; 11] =
+        ["distance_m", "time_s", "speed_mps", "elevation_m", "tractive_kw", "battery_kw", "fuel_kw", "soc_pct", "gear", "mode", "engine_rpm"];
+
+    pub fn len(&self) -> usize {
+        self.distance_m.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.distance_m.is_empty()
+    }
+
+    /// Appends the channels one after the other (`CHANNELS` order, `len()`
+    /// values each) and empties them: the page's series cross the wasm
+    /// boundary as one `Float64Array`, not as JS arrays built value by value.
+    pub fn pack_into(&mut self, out: &mut Vec<f64>) {
+        out.reserve(Self::CHANNELS.len() * self.len());
+        for c in [&mut self.distance_m, &mut self.time_s, &mut self.speed_mps, &mut self.elevation_m, &mut self.tractive_kw, &mut self.battery_kw, &mut self.fuel_kw, &mut self.soc_pct] {
+            out.append(c);
+        }
+        out.extend(self.gear.drain(..).map(f64::from));
+        out.extend(self.mode.drain(..).map(f64::from));
+        out.append(&mut self.engine_rpm);
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -186,6 +229,11 @@ fn series(trace: &[crate::sim::Step], _origin: f64, max_points: usize) -> Series
 
 pub fn rank_summaries(summaries: &[Summary], weight: f64, objective: Objective) -> Result<Vec<Ranked>> {
     rank(summaries, weight, objective)
+}
+
+/// Re-ranks what the page sends back of its summaries (`RankInput`).
+pub fn rank_inputs(inputs: &[crate::rank::RankInput], weight: f64, objective: Objective) -> Result<Vec<Ranked>> {
+    crate::rank::rank_inputs(inputs, weight, objective)
 }
 
 // ---- the sim-to-real diagnosis ----

@@ -1,5 +1,7 @@
-//! The bundled vehicle presets (data in `presets/*.json`, compiled in so the
-//! page and the CLI have them without file access).
+//! The bundled vehicle presets (data in `presets/*.json`). The CLI compiles
+//! them in; the page fetches the same files (listed in
+//! `web/presets/index.json`, in this order) and checks each with
+//! `api::preset_info`, so its WebAssembly does not carry them.
 
 use crate::error::{Error, Result};
 use crate::vehicle::{apply_variant, parse_spec, VehicleSpec};
@@ -39,4 +41,16 @@ pub fn preset(id: &str) -> Result<VehicleSpec> {
 /// Every preset, parsed.
 pub fn all() -> Result<Vec<VehicleSpec>> {
     PRESETS.iter().map(|(id, _)| preset(id)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    /// The page's list (web/presets/index.json) is this list, in this order.
+    #[test]
+    fn the_page_lists_the_same_presets() {
+        let index: serde_json::Value = serde_json::from_str(include_str!("../web/presets/index.json")).unwrap();
+        let files: Vec<&str> = index["presets"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
+        let ids: Vec<String> = super::PRESETS.iter().map(|(id, _)| format!("{id}.json")).collect();
+        assert_eq!(files, ids);
+    }
 }

@@ -24,8 +24,26 @@ pub enum Objective {
     Peu,
 }
 
+/// What ranking needs of a route's summary. The page sends the summaries of
+/// its last evaluation back to re-rank; reading only these fields (the rest
+/// are ignored) keeps the whole `Summary` deserializer out of its module.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct RankInput {
+    pub route: String,
+    pub time_s: f64,
+    pub energy_kj: f64,
+    pub ghg_g: f64,
+    pub peu_kwh: f64,
+}
+
+impl From<&Summary> for RankInput {
+    fn from(s: &Summary) -> Self {
+        RankInput { route: s.route.clone(), time_s: s.time_s, energy_kj: s.energy_kj, ghg_g: s.ghg_g, peu_kwh: s.peu_kwh }
+    }
+}
+
 impl Objective {
-    pub fn value(self, s: &Summary) -> f64 {
+    pub fn value(self, s: &RankInput) -> f64 {
         match self {
             Objective::Energy => s.energy_kj,
             Objective::Ghg => s.ghg_g,
@@ -57,6 +75,11 @@ pub struct Ranked {
 
 /// Ranks summaries, best first. `weight` must be within 0..=1.
 pub fn rank(summaries: &[Summary], weight: f64, objective: Objective) -> Result<Vec<Ranked>> {
+    rank_inputs(&summaries.iter().map(RankInput::from).collect::<Vec<_>>(), weight, objective)
+}
+
+/// `rank` of what ranking reads from the summaries.
+pub fn rank_inputs(summaries: &[RankInput], weight: f64, objective: Objective) -> Result<Vec<Ranked>> {
     if !(0.0..=1.0).contains(&weight) {
         return Err(Error::field("rank", "weight", format!("expected a number from 0 (fastest) to 1 (least energy), got {weight}")));
     }

@@ -416,12 +416,16 @@ pub fn apply_variant(spec: &VehicleSpec, variant: &str) -> Result<VehicleSpec> {
         let known: Vec<&str> = variants.map(|v| v.keys().map(|k| k.as_str()).collect()).unwrap_or_default();
         Error::input(&ctx, format!("unknown variant `{variant}`; known variants: {}", if known.is_empty() { "none".to_string() } else { known.join(", ") }))
     })?;
-    let mut base = serde_json::to_value(spec).map_err(|e| Error::input(&ctx, e.to_string()))?;
+    // Through JSON text rather than `to_value`/`from_value`: the same
+    // (de)serializers as every other spec, so the page's WebAssembly does not
+    // carry a second, `Value`-based copy of them (about 15 KB).
+    let text = serde_json::to_string(spec).map_err(|e| Error::input(&ctx, e.to_string()))?;
+    let mut base: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::input(&ctx, e.to_string()))?;
     if let serde_json::Value::Object(m) = &mut base {
         m.remove("variants");
     }
     merge(&mut base, patch);
-    let mut out: VehicleSpec = serde_json::from_value(base)
+    let mut out: VehicleSpec = serde_json::from_str(&base.to_string())
         .map_err(|e| Error::input(&format!("{ctx}, variant `{variant}`"), e.to_string()))?;
     out.id = format!("{}:{}", spec.id, variant);
     Ok(out)

@@ -1,14 +1,17 @@
 //! The WebAssembly boundary: the only module that knows about JavaScript.
-//! Each export is one coarse call taking and returning plain JS objects
-//! (serde-wasm-bindgen); errors become JS exceptions with the readable message
-//! of `crate::Error`; a panic is recorded by the hook and can be read with
-//! `last_panic()` after the trap, so the page can report it and re-create the
-//! module.
+//! Each export is one coarse call. Structured data crosses as JSON text
+//! (serde_json here, `JSON.parse`/`JSON.stringify` in `web/model.js`, both
+//! far faster than building JS objects field by field); route nodes go in
+//! and plot series come out as one `Float64Array` each (a copy, no
+//! per-value crossing). Errors become JS exceptions with the readable
+//! message of `crate::Error`; a panic is recorded by the hook and can be read
+//! with `last_panic()` after the trap, so the page can report it and
+//! re-create the module.
 //!
 //! Two modules are built from this file: the route comparison's (default)
-//! and, with the `diagnose-module` feature, the diagnosis view's, which the
-//! page loads only when that view is opened (so the first page load stays
-//! small).
+//! and, with the `diagnose-module` feature, the on-demand one (the diagnosis
+//! view and GPX import), which the page loads only when it first needs it,
+//! so the first page load stays small.
 
 use std::cell::RefCell;
 
@@ -39,12 +42,14 @@ pub fn last_panic() -> Option<String> {
     LAST_PANIC.with(|p| p.borrow().clone())
 }
 
-fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
-    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+fn to_json<T: Serialize>(v: &T) -> Result<String, JsError> {
+    // Every figure is finite (the model refuses NaN), so this cannot fail in
+    // practice; if it did, the message says what.
+    serde_json::to_string(v).map_err(|e| JsError::new(&format!("internal error in the model: result not representable as JSON ({e})")))
 }
 
-fn from_js<T: serde::de::DeserializeOwned>(what: &str, v: JsValue) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what}: {e}")))
+fn from_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> Result<T, JsError> {
+    serde_json::from_str(text).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
 fn err(e: crate::Error) -> JsError {
@@ -52,91 +57,180 @@ fn err(e: crate::Error) -> JsError {
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// Every bundled vehicle: `[{id, name, powertrain, variants, spec}]`.
+/// One preset file's text (the page fetches `presets/*.json`: data, not
+/// code, so it is not compiled into the module) → `{id, name, powertrain,
+/// variants, spec}`, checked.
 #[wasm_bindgen]
-pub fn presets() -> Result<JsValue, JsError> {
-    to_js(&api::preset_list().map_err(err)?)
+pub fn preset_info(file: &str, text: &str) -> Result<String, JsError> {
+    to_json(&api::preset_info(file, text).map_err(err)?)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// One preset's spec, `id` or `id:variant`.
+/// A preset's named variant (a partial spec merged over it).
 #[wasm_bindgen]
-pub fn preset(id: &str) -> Result<JsValue, JsError> {
-    to_js(&crate::presets::preset(id).map_err(err)?)
+pub fn apply_variant(spec: &str, variant: &str) -> Result<String, JsError> {
+    let s: crate::VehicleSpec = from_json("vehicle", spec)?;
+    to_json(&crate::vehicle::apply_variant(&s, variant).map_err(err)?)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
 /// Checks a vehicle spec; returns it normalised, or throws naming the field.
 #[wasm_bindgen]
-pub fn check_vehicle(spec: JsValue) -> Result<JsValue, JsError> {
-    let s: crate::VehicleSpec = from_js("vehicle", spec)?;
+pub fn check_vehicle(spec: &str) -> Result<String, JsError> {
+    let s: crate::VehicleSpec = from_json("vehicle", spec)?;
     crate::Vehicle::from_spec(&s).map_err(err)?;
-    to_js(&s)
+    to_json(&s)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
 /// Parses a vehicle JSON file's text.
 #[wasm_bindgen]
-pub fn parse_vehicle(file: &str, text: &str) -> Result<JsValue, JsError> {
+pub fn parse_vehicle(file: &str, text: &str) -> Result<String, JsError> {
     let s = crate::vehicle::parse_spec(file, text).map_err(err)?;
     crate::Vehicle::from_spec(&s).map_err(|e| JsError::new(&format!("{file}: {e}")))?;
-    to_js(&s)
+    to_json(&s)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// Parses an uploaded route file (CSV, GPX or route JSON).
+/// The format of a route file: "gpx" (read by the on-demand module's
+/// `parse_gpx`) or "text" (CSV or route JSON, `parse_route`).
 #[wasm_bindgen]
-pub fn parse_route(file: &str, text: &str) -> Result<JsValue, JsError> {
-    to_js(&api::parse_route_file(file, text).map_err(err)?)
+pub fn route_format(file: &str, text: &str) -> String {
+    if api::looks_like_gpx(file, text) { "gpx" } else { "text" }.into()
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// Builds the nodes of a drawn route (`Profile`).
+/// Parses an uploaded route CSV or route JSON file (`RouteOut` JSON).
 #[wasm_bindgen]
-pub fn route_from_profile(profile: JsValue) -> Result<JsValue, JsError> {
-    let p: crate::profile::Profile = from_js("drawn route", profile)?;
-    to_js(&api::route_from_profile(&p).map_err(err)?)
+pub fn parse_route(file: &str, text: &str) -> Result<String, JsError> {
+    if api::looks_like_gpx(file, text) {
+        return Err(JsError::new(&format!("{file}: a GPX track is read by parse_gpx (the on-demand module)")));
+    }
+    to_json(&api::parse_route_text(file, text).map_err(err)?)
+}
+
+#[cfg(feature = "diagnose-module")]
+/// Parses a GPX track (`RouteOut` JSON, with its outline).
+#[wasm_bindgen]
+pub fn parse_gpx(file: &str, text: &str) -> Result<String, JsError> {
+    to_json(&api::parse_route_file(file, text).map_err(err)?)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// Simulates every route and ranks them (`EvaluateRequest` → `EvaluateResponse`).
+/// Builds the nodes of a drawn route (`Profile` JSON → `RouteOut` JSON).
 #[wasm_bindgen]
-pub fn evaluate(request: JsValue) -> Result<JsValue, JsError> {
-    let req: api::EvaluateRequest = from_js("evaluate", request)?;
-    to_js(&api::evaluate(&req).map_err(err)?)
+pub fn route_from_profile(profile: &str) -> Result<String, JsError> {
+    let p: crate::profile::Profile = from_json("drawn route", profile)?;
+    to_json(&api::route_from_profile(&p).map_err(err)?)
+}
+
+/// Puts the packed nodes (`distance_m, speed_mps, grade_pct, idle_s` per
+/// node, `counts[i]` nodes for route `i`) into routes that crossed without
+/// them.
+#[cfg(not(feature = "diagnose-module"))]
+fn unpack_nodes(routes: &mut [crate::Route], counts: &[u32], nodes: &[f64]) -> Result<(), JsError> {
+    if counts.len() != routes.len() {
+        return Err(JsError::new(&format!("evaluate: {} node counts for {} routes", counts.len(), routes.len())));
+    }
+    let total: usize = counts.iter().map(|&c| c as usize).sum();
+    if total.checked_mul(4) != Some(nodes.len()) {
+        return Err(JsError::new(&format!("evaluate: {} packed values for {total} nodes (expected 4 per node)", nodes.len())));
+    }
+    let mut at = 0;
+    for (r, &c) in routes.iter_mut().zip(counts) {
+        let c = c as usize;
+        r.nodes = nodes[at..at + 4 * c]
+            .chunks_exact(4)
+            .map(|n| crate::route::Node { distance_m: n[0], speed_mps: n[1], grade_pct: n[2], idle_s: n[3] })
+            .collect();
+        at += 4 * c;
+    }
+    Ok(())
+}
+
+/// The result of `evaluate`: the response as JSON text, and every route's
+/// plot series packed into one array (`Series::CHANNELS` in order, each
+/// `series_points[i]` long, route after route).
+#[cfg(not(feature = "diagnose-module"))]
+#[wasm_bindgen]
+pub struct Evaluation {
+    json: String,
+    series: Vec<f64>,
+}
+
+#[cfg(not(feature = "diagnose-module"))]
+#[wasm_bindgen]
+impl Evaluation {
+    pub fn json(&self) -> String {
+        self.json.clone()
+    }
+    pub fn series(&self) -> Vec<f64> {
+        self.series.clone()
+    }
+}
+
+#[cfg(not(feature = "diagnose-module"))]
+#[derive(Serialize)]
+struct EvaluationJson<'a> {
+    #[serde(flatten)]
+    response: &'a api::EvaluateResponse,
+    series_channels: [&'static str; 11],
+    series_points: Vec<usize>,
+}
+
+#[cfg(not(feature = "diagnose-module"))]
+/// Simulates every route and ranks them. `request` is an `EvaluateRequest`
+/// as JSON whose routes have empty `nodes`; the nodes come packed in
+/// `nodes` (4 values each, `counts[i]` for route `i`).
+#[wasm_bindgen]
+pub fn evaluate(request: &str, counts: &[u32], nodes: &[f64]) -> Result<Evaluation, JsError> {
+    let mut req: api::EvaluateRequest = from_json("evaluate", request)?;
+    unpack_nodes(&mut req.routes, counts, nodes)?;
+    let mut res = api::evaluate(&req).map_err(err)?;
+    let mut series = Vec::new();
+    let mut series_points = Vec::with_capacity(res.results.len());
+    for r in &mut res.results {
+        series_points.push(r.series.len());
+        r.series.pack_into(&mut series);
+    }
+    let json = to_json(&EvaluationJson { response: &res, series_channels: api::Series::CHANNELS, series_points })?;
+    Ok(Evaluation { json, series })
 }
 
 #[cfg(not(feature = "diagnose-module"))]
 /// Re-ranks summaries for a new weighting, without re-simulating.
 #[wasm_bindgen]
-pub fn rank(summaries: JsValue, weight: f64, objective: &str) -> Result<JsValue, JsError> {
-    let s: Vec<crate::sim::Summary> = from_js("summaries", summaries)?;
+pub fn rank(summaries: &str, weight: f64, objective: &str) -> Result<String, JsError> {
+    let s: Vec<crate::rank::RankInput> = from_json("summaries", summaries)?;
     let o = crate::rank::Objective::parse(objective).map_err(err)?;
-    to_js(&api::rank_summaries(&s, weight, o).map_err(err)?)
+    to_json(&api::rank_inputs(&s, weight, o).map_err(err)?)
 }
 
 #[cfg(not(feature = "diagnose-module"))]
 /// A route as the project's route JSON text (for download).
 #[wasm_bindgen]
-pub fn route_to_json(route: JsValue) -> Result<String, JsError> {
-    let r: crate::Route = from_js("route", route)?;
+pub fn route_to_json(route: &str) -> Result<String, JsError> {
+    let r: crate::Route = from_json("route", route)?;
     Ok(crate::io::route_json::write(&r))
 }
 
 #[cfg(not(feature = "diagnose-module"))]
 /// A route as node CSV text (for download).
 #[wasm_bindgen]
-pub fn route_to_csv(route: JsValue) -> Result<String, JsError> {
-    let r: crate::Route = from_js("route", route)?;
+pub fn route_to_csv(route: &str) -> Result<String, JsError> {
+    let r: crate::Route = from_json("route", route)?;
     Ok(crate::io::route_csv::write(&r))
 }
 
 #[cfg(not(feature = "diagnose-module"))]
-/// The route with every `k`-th node (plus ends and stops) kept, for share links.
+/// The route with every `k`-th node (plus ends and stops) kept, for share
+/// links; nodes packed in and out as in `evaluate`.
 #[wasm_bindgen]
-pub fn simplify_route(route: JsValue, k: usize) -> Result<JsValue, JsError> {
-    let r: crate::Route = from_js("route", route)?;
-    to_js(&r.decimated(k))
+pub fn simplify_route(nodes: &[f64], k: usize) -> Result<Vec<f64>, JsError> {
+    let mut r = [crate::Route { name: String::new(), nodes: Vec::new() }];
+    unpack_nodes(&mut r, &[(nodes.len() / 4) as u32], nodes)?;
+    let [r] = r;
+    Ok(r.decimated(k).nodes.iter().flat_map(|n| [n.distance_m, n.speed_mps, n.grade_pct, n.idle_s]).collect())
 }
 
 #[cfg(feature = "diagnose-module")]
@@ -144,16 +238,16 @@ pub fn simplify_route(route: JsValue, k: usize) -> Result<JsValue, JsError> {
 /// `DiagnoseRequest` (vehicle, file names), the files' bytes cross as
 /// `Uint8Array`s (UTF-8 or Latin-1 text).
 #[wasm_bindgen]
-pub fn diagnose(request: JsValue, measured: &[u8], calibrate: Option<Box<[u8]>>, validate: Option<Box<[u8]>>) -> Result<JsValue, JsError> {
-    let req: api::DiagnoseRequest = from_js("diagnose", request)?;
-    to_js(&api::diagnose(&req, measured, calibrate.as_deref(), validate.as_deref()).map_err(err)?)
+pub fn diagnose(request: &str, measured: &[u8], calibrate: Option<Box<[u8]>>, validate: Option<Box<[u8]>>) -> Result<String, JsError> {
+    let req: api::DiagnoseRequest = from_json("diagnose", request)?;
+    to_json(&api::diagnose(&req, measured, calibrate.as_deref(), validate.as_deref()).map_err(err)?)
 }
 
 #[cfg(feature = "diagnose-module")]
 /// A shared (compact) trip back as measured-trip CSV bytes, to diagnose.
 #[wasm_bindgen]
-pub fn compact_trip_csv(compact: JsValue) -> Result<String, JsError> {
-    let c: api::CompactTrip = from_js("shared trip", compact)?;
+pub fn compact_trip_csv(compact: &str) -> Result<String, JsError> {
+    let c: api::CompactTrip = from_json("shared trip", compact)?;
     c.to_csv().map_err(err)
 }
 

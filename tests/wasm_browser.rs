@@ -1,5 +1,5 @@
-//! The wasm boundary in headless Chromium (wasm-bindgen-test): the exports take and
-//! return plain JS objects, and errors arrive as exceptions with readable messages.
+//! The wasm boundary in headless Chromium (wasm-bindgen-test): JSON text and Float64Arrays
+//! cross, and errors arrive as exceptions with readable messages.
 #![cfg(target_arch = "wasm32")]
 
 mod wasm_cases;
@@ -8,8 +8,8 @@ use wasm_bindgen_test::*;
 wasm_bindgen_test_configure!(run_in_browser);
 
 #[wasm_bindgen_test]
-fn presets_cross_as_objects() {
-    wasm_cases::presets_cross_as_objects()
+fn presets_cross_as_json() {
+    wasm_cases::presets_cross_as_json()
 }
 
 #[wasm_bindgen_test]

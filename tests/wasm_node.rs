@@ -1,13 +1,13 @@
-//! The wasm boundary in Node (wasm-bindgen-test): the exports take and
-//! return plain JS objects, and errors arrive as exceptions with readable messages.
+//! The wasm boundary in Node (wasm-bindgen-test): JSON text and Float64Arrays
+//! cross, and errors arrive as exceptions with readable messages.
 #![cfg(target_arch = "wasm32")]
 
 mod wasm_cases;
 use wasm_bindgen_test::*;
 
 #[wasm_bindgen_test]
-fn presets_cross_as_objects() {
-    wasm_cases::presets_cross_as_objects()
+fn presets_cross_as_json() {
+    wasm_cases::presets_cross_as_json()
 }
 
 #[wasm_bindgen_test]

@@ -3,6 +3,7 @@
 // route_from_profile / diagnose); this file only converts units for display.
 
 import init, * as ecoModule from './pkg/ecoroute.js';
+import { wrap, wrapOnDemand, fetchPresets, checkPresets } from './model.js';
 import { el, svg, clear, $, UNITS, num, duration, download, COLORS } from './dom.js';
 import { lineChart, stackedBars } from './chart.js';
 import { encode, decode, quantiseNodes, withinCap, PREFIX } from './share.js';
@@ -14,7 +15,13 @@ const LINK_LIMIT = 16 * 1024;
 const MAX_UPLOAD = 50 * 1024 * 1024;
 const DEFAULT = { routes: [{ kind: 'bundled', file: 'town1.csv', name: 'Town 1' }, { kind: 'bundled', file: 'bypass1.csv', name: 'Bypass 1' }], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric' };
 
-let eco = ecoModule;
+let eco = null; // the module, wrapped (model.js); set in main()
+let presetData = null; // the bundled vehicles, checked once (model.js checkPresets)
+// Fetched while the module compiles (neither needs the other).
+const presetFiles = fetchPresets();
+const routeIndex = fetch('routes/index.json').then((r) => r.json());
+presetFiles.catch(() => {});
+routeIndex.catch(() => {});
 let bundledIndex = [];
 const bundledText = new Map();
 let presetList = [];
@@ -46,19 +53,20 @@ function call(name, ...args) {
 async function recreate() {
   const m = await import('./pkg/ecoroute.js?fresh=' + Date.now());
   await m.default();
-  eco = m;
+  eco = wrap(m, presetData);
   recreating = null;
 }
 
-// The diagnosis view's own module, loaded when the view first needs it (the
-// route comparison's first load stays small); re-created after a trap.
+// The on-demand module (the diagnosis view and GPX import), loaded when the
+// page first needs it (the route comparison's first load stays small);
+// re-created after a trap.
 let diag = null;
 let diagLoading = null;
 function loadDiagnosis(fresh) {
   diagLoading = (async () => {
     const m = await import('./pkg-diagnose/ecoroute.js' + (fresh ? '?fresh=' + Date.now() : ''));
     await m.default();
-    diag = m;
+    diag = wrapOnDemand(m);
   })();
   diagLoading.catch(() => { diagLoading = null; });
   return diagLoading;
@@ -73,7 +81,7 @@ async function callDiagnosis(name, ...args) {
       try { msg = diag.last_panic() || msg; } catch { /* the module is gone */ }
       diag = null;
       loadDiagnosis(true);
-      throw new Error(`The diagnosis stopped with an internal error (${msg}). It has been restarted; your trips and vehicle are kept.`);
+      throw new Error(`The diagnosis and GPX module stopped with an internal error (${msg}). It has been restarted; your trips, routes and vehicle are kept.`);
     }
     throw e instanceof Error ? e : new Error(String(e));
   }
@@ -307,7 +315,7 @@ async function uploadFiles(files) {
     try {
       if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
       const text = await f.text();
-      const out = call('parse_route', f.name, text);
+      const out = call('route_format', f.name, text) === 'gpx' ? await callDiagnosis('parse_gpx', f.name, text) : call('parse_route', f.name, text);
       const nodes = quantiseNodes(out.nodes);
       const name = out.name && out.name.trim() ? out.name : f.name.replace(/\.[^.]+$/, '');
       const built = await buildRoute({ kind: 'uploaded', name, nodes });
@@ -680,8 +688,8 @@ async function copyLink() {
 /** Builds a decoded comparison completely (routes with nodes, vehicle spec) without touching the page state. */
 async function build(comp) {
   const vehicle = specFor(comp.vehicle);
-  const routes = [];
-  for (const r of comp.routes) routes.push(await buildRoute(r));
+  // Fetched in parallel (bundled routes come from the server or the cache).
+  const routes = await Promise.all(comp.routes.map(buildRoute));
   const names = new Set();
   for (const r of routes) { if (names.has(r.name)) throw new Error(`Two routes are called “${r.name}”.`); names.add(r.name); }
   return { vehicle, routes };
@@ -930,6 +938,8 @@ async function route() {
 
 async function main() {
   await init();
+  presetData = checkPresets(ecoModule, await presetFiles);
+  eco = wrap(ecoModule, presetData);
   presetList = call('presets');
   const sel = $('#vehicle-select');
   for (const p of presetList) {
@@ -938,7 +948,7 @@ async function main() {
   }
   sel.append(el('option', { value: '__custom', hidden: true, text: 'Imported vehicle' }));
   try {
-    const idx = await (await fetch('routes/index.json')).json();
+    const idx = await routeIndex;
     bundledIndex = idx.routes;
   } catch { showError('The list of bundled routes could not be loaded.'); }
   const bsel = $('#bundled-select');

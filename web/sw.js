@@ -1,12 +1,17 @@
 // Offline support: caches the page, the model and the bundled routes on
 // first load; afterwards the network is tried first (so updates arrive) and
 // the cache answers when offline. Bump VERSION when the file list changes.
-const VERSION = 'ecoroute-v3';
-const ROUTES = ['town1', 'bypass1', 'town2', 'bypass2', 'udds', 'hwfet', 'us06', 'us06-city', 'us06-city-2', 'us06-hwy'].map((n) => `routes/${n}.csv`);
-const ASSETS = ['./', 'index.html', 'style.css', 'app.js', 'dom.js', 'chart.js', 'share.js', 'editor.js', 'diagnose.js', 'pkg/ecoroute.js', 'pkg/ecoroute_bg.wasm', 'pkg-diagnose/ecoroute.js', 'pkg-diagnose/ecoroute_bg.wasm', 'routes/index.json', ...ROUTES];
+const VERSION = 'ecoroute-v4';
+const ASSETS = ['./', 'index.html', 'style.css', 'app.js', 'dom.js', 'chart.js', 'share.js', 'editor.js', 'diagnose.js', 'model.js', 'pkg/ecoroute.js', 'pkg/ecoroute_bg.wasm', 'pkg-diagnose/ecoroute.js', 'pkg-diagnose/ecoroute_bg.wasm', 'routes/index.json', 'presets/all.json'];
+
+// The bundled routes as routes/index.json lists them (one list, shared with
+// the page and scripts/build.sh).
+async function listed() {
+  return (await (await fetch('routes/index.json')).json()).routes.map((r) => 'routes/' + r.file);
+}
 
 self.addEventListener('install', (e) => {
-  e.waitUntil(caches.open(VERSION).then((c) => c.addAll(ASSETS)).then(() => self.skipWaiting()));
+  e.waitUntil(caches.open(VERSION).then(async (c) => c.addAll([...ASSETS, ...await listed()])).then(() => self.skipWaiting()));
 });
 
 self.addEventListener('activate', (e) => {

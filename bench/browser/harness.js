@@ -3,8 +3,11 @@
 // /pkg/ecoroute.js and /share.js). Everything here is deterministic: fixed
 // routes, fixed seeds, fixed order.
 
-import init, * as eco from '/pkg/ecoroute.js';
+import init, * as raw from '/pkg/ecoroute.js';
+import { wrap, fetchPresets, checkPresets } from '/model.js';
 import { encode } from '/share.js';
+
+let eco = null; // the module as the page calls it (web/model.js)
 
 const now = () => performance.now();
 const routes = new Map(); // file -> {name, nodes}
@@ -19,6 +22,7 @@ export async function setup({ drawnTarget = 2000, longTarget = 100_000 } = {}) {
   const t0 = now();
   await init();
   const initMs = now() - t0;
+  eco = wrap(raw, checkPresets(raw, await fetchPresets('/presets/')));
   for (const id of ['camaro-bev', 'camaro-conv', 'camaro-phev']) specs.set(id, eco.preset(id));
   const index = (await (await fetch('/routes/index.json')).json()).routes;
   for (const r of index) {
@@ -69,8 +73,8 @@ export async function setup({ drawnTarget = 2000, longTarget = 100_000 } = {}) {
     add('evaluate 10 drawn routes (page request)', v, count(drawn), () => eco.evaluate(r));
   }
   {
-    // Not a simulation: simplify_route with a huge k deserialises the whole
-    // route from JS objects and returns only its ends and stops, so this is
+    // Not a simulation: simplify_route with a huge k packs the whole route
+    // into a Float64Array and returns only its ends and stops, so this is
     // about what crossing the boundary with 100k nodes costs on the way in.
     const r = { name: long.route.name, nodes: long.route.nodes };
     const kept = eco.simplify_route(r, 1e9).nodes.length;

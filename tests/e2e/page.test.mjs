@@ -390,11 +390,12 @@ test('a panic inside the model becomes a message, and a fresh module instance wo
     try { m.self_test_panic(); } catch (e) { trapped = e instanceof WebAssembly.RuntimeError; msg = m.last_panic(); }
     const fresh = await import(new URL('pkg/ecoroute.js?after-panic', location.href).href);
     await fresh.default();
-    return { trapped, msg, presets: fresh.presets().length, freshPanic: fresh.last_panic() ?? null };
+    const text = await (await fetch(new URL('presets/camaro-bev.json', location.href))).text();
+    return { trapped, msg, preset: JSON.parse(fresh.preset_info('presets/camaro-bev.json', text)).id, freshPanic: fresh.last_panic() ?? null };
   });
   assert.ok(r.trapped, 'the panic should trap');
   assert.match(r.msg, /^internal error in the model: self-test panic \(on purpose\) \(at src\/wasm\.rs:\d+\)$/);
-  assert.equal(r.presets, 11);
+  assert.equal(r.preset, 'camaro-bev');
   assert.equal(r.freshPanic, null);
   // The page itself still works after the trapped instance.
   assert.ok((await names(page)).length >= 2);

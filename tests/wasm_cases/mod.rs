@@ -1,12 +1,11 @@
 //! The wasm-boundary checks, run in Node (`tests/wasm_node.rs`) and in
-//! headless Chromium (`tests/wasm_browser.rs`).
+//! headless Chromium (`tests/wasm_browser.rs`): JSON text and packed
+//! Float64Arrays cross, results parse back, errors are exceptions with
+//! readable messages.
 
 use ecoroute::wasm;
+use serde_json::Value;
 use wasm_bindgen::JsValue;
-
-fn get(v: &JsValue, k: &str) -> JsValue {
-    js_sys::Reflect::get(v, &JsValue::from_str(k)).unwrap()
-}
 
 fn message(e: wasm_bindgen::JsError) -> String {
     let v: JsValue = e.into();
@@ -14,41 +13,50 @@ fn message(e: wasm_bindgen::JsError) -> String {
 }
 
 const UDDS_HEAD: &str = "time_s,speed_mps\n0,0\n1,2\n2,5\n3,8\n4,8\n5,4\n6,0\n7,0\n";
+const LEAF: &str = include_str!("../../presets/leaf-2013.json");
 
-pub fn presets_cross_as_objects() {
-    let p = wasm::presets().unwrap();
-    let arr = js_sys::Array::from(&p);
-    assert_eq!(arr.length(), 11);
-    let first = arr.get(0);
-    assert!(get(&first, "id").as_string().is_some());
-    assert!(get(&get(&first, "spec"), "glider").is_object());
+fn json(s: &str) -> Value {
+    serde_json::from_str(s).unwrap()
+}
+
+pub fn presets_cross_as_json() {
+    let p = json(&wasm::preset_info("presets/leaf-2013.json", LEAF).unwrap());
+    assert_eq!(p["id"], "leaf-2013");
+    assert!(p["spec"]["glider"].is_object());
+    let variant = p["variants"][0].as_str().unwrap().to_string();
+    let v = json(&wasm::apply_variant(&p["spec"].to_string(), &variant).unwrap());
+    assert_eq!(v["id"], format!("leaf-2013:{variant}"));
 }
 
 pub fn evaluate_and_rerank() {
-    let spec = wasm::preset("camaro-bev").unwrap();
-    let route = wasm::parse_route("c.csv", UDDS_HEAD).unwrap();
-    let routes = js_sys::Array::of1(&route);
-    let req = js_sys::Object::new();
-    js_sys::Reflect::set(&req, &"vehicle".into(), &spec).unwrap();
-    js_sys::Reflect::set(&req, &"routes".into(), &routes).unwrap();
-    js_sys::Reflect::set(&req, &"weight".into(), &JsValue::from_f64(0.5)).unwrap();
-    let res = wasm::evaluate(req.into()).unwrap();
-    let results = js_sys::Array::from(&get(&res, "results"));
-    assert_eq!(results.length(), 1);
-    let summary = get(&results.get(0), "summary");
-    assert!(get(&summary, "grid_kj").as_f64().unwrap() > 0.0);
-    let summaries = js_sys::Array::of1(&summary);
-    let ranked = wasm::rank(summaries.into(), 1.0, "ghg").unwrap();
-    assert_eq!(js_sys::Array::from(&ranked).length(), 1);
+    let spec = json(&wasm::preset_info("presets/leaf-2013.json", LEAF).unwrap())["spec"].clone();
+    let route = json(&wasm::parse_route("c.csv", UDDS_HEAD).unwrap());
+    let nodes = route["nodes"].as_array().unwrap();
+    let packed: Vec<f64> = nodes.iter().flat_map(|n| ["distance_m", "speed_mps", "grade_pct", "idle_s"].map(|k| n[k].as_f64().unwrap())).collect();
+    let req = serde_json::json!({ "vehicle": spec, "routes": [{ "name": route["name"], "nodes": [] }], "weight": 0.5 });
+    let out = wasm::evaluate(&req.to_string(), &[nodes.len() as u32], &packed).unwrap();
+    let res = json(&out.json());
+    let summary = &res["results"][0]["summary"];
+    assert!(summary["grid_kj"].as_f64().unwrap() > 0.0);
+    let points = res["series_points"][0].as_u64().unwrap() as usize;
+    assert_eq!(out.series().len(), 11 * points);
+    assert_eq!(res["series_channels"][0], "distance_m");
+    let ranked = json(&wasm::rank(&Value::Array(vec![summary.clone()]).to_string(), 1.0, "ghg").unwrap());
+    assert_eq!(ranked.as_array().unwrap().len(), 1);
+    // Packed nodes out of step with the counts are refused by name.
+    let e = wasm::evaluate(&req.to_string(), &[nodes.len() as u32 + 1], &packed).err().unwrap();
+    assert!(message(e).starts_with("evaluate:"));
 }
 
 pub fn errors_are_exceptions_with_messages() {
     let e = wasm::parse_route("bad.csv", "distance_m,speed_mps\n0,0\n10,x\n").unwrap_err();
     let m = message(e);
     assert!(m.contains("bad.csv: line 3"), "{m}");
-    let e = wasm::preset("nope").unwrap_err();
-    assert!(message(e).contains("unknown preset"));
-    let e = wasm::rank(JsValue::from_str("not a list"), 0.5, "energy").unwrap_err();
+    let e = wasm::apply_variant("{}", "x").unwrap_err();
+    assert!(message(e).starts_with("vehicle:"));
+    let e = wasm::rank("\"not a list\"", 0.5, "energy").unwrap_err();
     assert!(message(e).starts_with("summaries:"));
+    let e = wasm::parse_route("t.gpx", "<gpx></gpx>").unwrap_err();
+    assert!(message(e).contains("parse_gpx"));
     assert!(wasm::last_panic().is_none());
 }
