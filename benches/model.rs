@@ -45,6 +45,27 @@ fn cycles(c: &mut Criterion) {
         }
     }
     g.finish();
+    // The page's call natively: the same request as the browser benchmark's
+    // `evaluate <cycle>` (vehicle built from its spec, trace, plot series of
+    // up to 2000 points, balance table, ranking), without the wasm boundary.
+    let mut g = c.benchmark_group("evaluate");
+    for cyc in ["udds", "hwfet", "us06"] {
+        let r = route(&format!("routes/cycles/{cyc}.csv"));
+        g.throughput(Throughput::Elements(r.nodes.len() as u64));
+        for id in ["camaro-bev", "camaro-conv", "camaro-phev"] {
+            let req = ecoroute::api::EvaluateRequest {
+                vehicle: presets::preset(id).unwrap(),
+                routes: vec![r.clone()],
+                soc_initial_pct: None,
+                charge_balance: false,
+                weight: 0.5,
+                objective: Objective::Energy,
+                max_series_points: None,
+            };
+            g.bench_with_input(BenchmarkId::new(id, cyc), &req, |b, req| b.iter(|| ecoroute::api::evaluate(black_box(req)).unwrap()));
+        }
+    }
+    g.finish();
     let mut g = c.benchmark_group("charge_balanced");
     let r = route("routes/cycles/udds.csv");
     let v = vehicle("camaro-phev");

@@ -18,7 +18,7 @@ wasm-bindgen --target web --no-typescript --out-dir dist/pkg target/wasm32-unkno
 wasm-bindgen --target web --no-typescript --out-dir dist/pkg-diagnose target/wasm-diagnose/wasm32-unknown-unknown/wasm/ecoroute.wasm
 # npm's binaryen, never Debian's (v108 writes wasm that fails to load).
 for m in dist/pkg/ecoroute_bg.wasm dist/pkg-diagnose/ecoroute_bg.wasm; do
-  node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals "$m" -o "$m"
+  node_modules/.bin/wasm-opt -Oz --converge --strip-debug --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals "$m" -o "$m"
 done
 cp -r web/. dist/
 # The bundled routes the page offers (listed in web/routes/index.json) come

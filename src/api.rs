@@ -199,8 +199,21 @@ pub fn evaluate(req: &EvaluateRequest) -> Result<EvaluateResponse> {
 }
 
 fn series(trace: &[crate::sim::Step], _origin: f64, max_points: usize) -> Series {
-    let mut s = Series::default();
     let stride = trace.len().div_ceil(max_points).max(1);
+    let n = trace.len() / stride + 2;
+    let mut s = Series {
+        distance_m: Vec::with_capacity(n),
+        time_s: Vec::with_capacity(n),
+        speed_mps: Vec::with_capacity(n),
+        elevation_m: Vec::with_capacity(n),
+        tractive_kw: Vec::with_capacity(n),
+        battery_kw: Vec::with_capacity(n),
+        fuel_kw: Vec::with_capacity(n),
+        soc_pct: Vec::with_capacity(n),
+        gear: Vec::with_capacity(n),
+        mode: Vec::with_capacity(n),
+        engine_rpm: Vec::with_capacity(n),
+    };
     let mut elevation = 0.0;
     let mut prev_x = 0.0;
     let push = |s: &mut Series, st: &crate::sim::Step, elevation: f64| {
@@ -219,7 +232,9 @@ fn series(trace: &[crate::sim::Step], _origin: f64, max_points: usize) -> Series
     for (i, st) in trace.iter().enumerate() {
         let dx = st.distance_m - prev_x;
         prev_x = st.distance_m;
-        elevation += dx * (st.grade_pct / 100.0).atan().sin();
+        // dx·sin(atan(g)) = dx·g/√(1 + g²) (as the glider's grade force).
+        let g = st.grade_pct / 100.0;
+        elevation += dx * g / (1.0 + g * g).sqrt();
         if i % stride == 0 || i + 1 == trace.len() {
             push(&mut s, st, elevation);
         }

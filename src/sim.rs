@@ -324,11 +324,24 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
         engine_moving_s: 0.0,
         fuel_by_drive_j: [0.0; 4],
     };
+    for_each_demand(v, route, |d, kin| r.step(v, d, kin, record));
+    r
+}
+
+/// Calls `f` with the demand of every step of the route in order (an idle
+/// step where a node waits, then the segment to the next node) and its
+/// kinematics `[start speed, end speed, acceleration, grade %]`. The demands
+/// depend on the route and the glider only, never on the powertrain's state,
+/// so charge balancing computes them once for all its runs.
+#[inline]
+fn for_each_demand(v: &Vehicle, route: &Route, mut f: impl FnMut(&Demand, [f64; 4])) {
     let nodes = &route.nodes;
     let origin = nodes[0].distance_m;
+    let mut time_s = 0.0;
     for i in 0..nodes.len() {
         let n = &nodes[i];
         if n.idle_s > 0.0 {
+            time_s += n.idle_s;
             let d = Demand {
                 case: Case::Idle,
                 dt_s: n.idle_s,
@@ -337,9 +350,9 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
                 tractive_w: 0.0,
                 shaft_rad_s: 0.0,
                 distance_m: n.distance_m - origin,
-                time_s: r.time_s + n.idle_s,
+                time_s,
             };
-            r.step(v, &d, [0.0, 0.0, 0.0, n.grade_pct], record);
+            f(&d, [0.0, 0.0, 0.0, n.grade_pct]);
         }
         if i + 1 < nodes.len() {
             let b = &nodes[i + 1];
@@ -350,6 +363,7 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
             let forces = v.glider.forces(s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct, v.glider.headwind_mps);
             let v_mean = 0.5 * (s.va_mps + s.vb_mps);
             let p_tr = forces.tractive_n() * v_mean;
+            time_s += s.dt_s;
             let d = Demand {
                 case: if p_tr >= 0.0 { Case::Propel } else { Case::Brake },
                 dt_s: s.dt_s,
@@ -358,12 +372,27 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
                 tractive_w: p_tr,
                 shaft_rad_s: v.driveline.shaft_speed_rad_s(v_mean),
                 distance_m: b.distance_m - origin,
-                time_s: r.time_s + s.dt_s,
+                time_s,
             };
-            r.step(v, &d, [s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct], record);
+            f(&d, [s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct]);
         }
     }
-    r
+}
+
+/// The final SOC of a run over precomputed demands: the powertrain
+/// steps alone, without the ledger, trace or accounting a full run keeps
+/// (the same steps in the same order, so the same SOC as `run`).
+fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
+    let mut state = State::new(soc_i);
+    let mut warnings = Warnings::default();
+    for d in demands {
+        match v.kind {
+            PowertrainKind::Phev => powertrain::phev::step(v, &mut state, d, &mut warnings),
+            PowertrainKind::Bev => powertrain::bev::step(v, &mut state, d, &mut warnings),
+            PowertrainKind::Conventional => return soc_i,
+        };
+    }
+    state.soc_pct
 }
 
 impl Run {
@@ -502,10 +531,9 @@ pub const CHARGE_BALANCE_TOL_PCT: f64 = 0.05;
 /// bisection steps; f can jump where the mode sequence changes, so the
 /// closest SOC found is returned with whether it is within the tolerance.
 pub fn charge_balance(v: &Vehicle, route: &Route) -> (f64, bool) {
-    let f = |s: f64| {
-        let r = run(v, route, s, false);
-        r.state.soc_pct - s
-    };
+    let mut demands = Vec::with_capacity(2 * route.nodes.len());
+    for_each_demand(v, route, |d, _| demands.push(*d));
+    let f = |s: f64| final_soc(v, &demands, s) - s;
     // A charge-sustaining strategy ends near its SOC window, so the bracket
     // around the window is tried first; 0–100 % if it holds no sign change.
     let (w_lo, w_hi) = v.battery.as_ref().map_or((0.0, 100.0), |b| ((b.soc_min_pct - 10.0).max(0.0), (b.soc_max_pct + 10.0).min(100.0)));
