@@ -313,16 +313,16 @@ proptest! {
     ///
     /// BEVs (camaro-bev, leaf-2013): `summary.energy_kj` never drops.
     ///
-    /// Conventional vehicles (camaro-conv, fusion-2012): the gear is picked
-    /// from the throttle of the two previous nodes (3.3.6.2), so a larger
-    /// load can change the gear sequence and, through it, the engine speed;
-    /// the model then finds *less* fuel for more load (a bug, reproduced by
-    /// `conventional_energy_never_drops_with_more_load`, ignored). What is
-    /// asserted here is the load-monotonicity that does not depend on the
-    /// shift logic: the total energy never drops when both runs drive the
-    /// same gear sequence, and the fuel power of every accelerating or
-    /// cruising step never drops where both runs are in the same gear and
-    /// drive case (same engine speed: more power, more fuel).
+    /// Conventional vehicles (camaro-conv, fusion-2012): the same. This
+    /// held only once the gear is chosen with the throttle of the gear
+    /// considered and the transmission kicks down beyond WOT
+    /// (`Transmission::select_gear`, `kickdown`): with the thesis' throttle
+    /// of the two previous nodes the gear hunted and could lock into top
+    /// gear beyond WOT, and more load gave less fuel (2–3 in 1,200 cases;
+    /// `conventional_energy_never_drops_with_more_load` keeps the two found).
+    /// Where both runs are in the same gear and drive case on an
+    /// accelerating or climbing step, the fuel power of that step never
+    /// drops either (same engine speed: more power, more fuel).
     ///
     /// Not for camaro-phev: its three-mode strategy (3.4.4.3) switches the
     /// engine and the charge/discharge modes on thresholds and timers, so a
@@ -346,15 +346,11 @@ proptest! {
         for (what, spec) in loaded {
             let r = run_spec(&spec, &route);
             let e = r.summary.energy_kj;
+            prop_assert!(not_below(e, e0), "{id}: more {what} gave {e} kJ < {e0} kJ");
             if base_spec.powertrain == PowertrainKind::Bev {
-                prop_assert!(not_below(e, e0), "{id}: more {what} gave {e} kJ < {e0} kJ");
                 continue;
             }
             prop_assert_eq!(r.trace.len(), base.trace.len());
-            let same_gears = r.trace.iter().zip(&base.trace).all(|(a, b)| a.gear == b.gear);
-            if same_gears {
-                prop_assert!(not_below(e, e0), "{id}: more {what} gave {e} kJ < {e0} kJ in the same gears");
-            }
             for (a, b) in r.trace.iter().zip(&base.trace) {
                 if a.gear == b.gear && a.case == b.case && a.accel_mps2 >= 0.0 && a.grade_pct >= 0.0 {
                     prop_assert!(not_below(a.fuel_w, b.fuel_w),
@@ -366,19 +362,18 @@ proptest! {
 }
 
 /// The whole-route monotonicity of property 3 for conventional vehicles,
-/// on two inputs property 3 found (shrunk): more rolling resistance lowers
-/// the fuel.
-/// - fusion-2012, 1000 m at 19 m/s on 3 %, EPA A ×1.1: 4089.2 → 4070.4 kJ,
-///   no warnings: in the 19 m/s cruise the gear hunts with period 3
-///   (6, 6, 4, 6, 6, 4, … in the base run) and which lower gear it hunts to
-///   changes with the load (6, 6, 3 with EPA A ×2).
+/// on the two inputs property 3 found (shrunk) while the gear followed the
+/// thesis' throttle of the two previous nodes; more rolling resistance then
+/// lowered the fuel:
+/// - fusion-2012, 1000 m at 19 m/s on 3 %, EPA A ×1.1: 4089.2 → 4070.4 kJ:
+///   in the 19 m/s climb the gear hunted with period 3 (6, 6, 4, 6, 6, 4, …)
+///   and which lower gear it hunted to changed with the load. Now it holds
+///   5th: 4083.9 → 4109.5 kJ.
 /// - camaro-conv, 1590 m at 34.86 m/s on 5.19 %, EPA A ×1.655: 12124 →
-///   11575 kJ: at ~100 % throttle the Table D-3 7th/8th-gear rows make
-///   `select_gear` run straight up to 8th, where the engine is asked for
-///   ~750 N·m (above WOT, an EngineTorque warning) at ~2000 rpm, instead of
-///   ~280 N·m at ~5000 rpm in 4th; the lower engine speed needs less fuel.
+///   11575 kJ: Table D-3's 7th/8th-gear rows ran the gear up to 8th, where
+///   the engine was asked for ~750 N·m (beyond WOT) at ~2000 rpm instead of
+///   ~280 N·m at ~5000 rpm in 4th. Now it kicks down: 12147 → 12824 kJ.
 #[test]
-#[ignore = "bug: conventional gear selection (throttle feedback, 3.3.6.2) hunts and locks into top gear beyond WOT, so more load can lower the fuel"]
 fn conventional_energy_never_drops_with_more_load() {
     let cases = [("fusion-2012", 1000.0, 19.0, 3.0, 1.1), ("camaro-conv", 1590.007713612159, 34.86387254299738, 5.192399032014976, 1.6552691733637235)];
     for (id, length_m, speed_limit_mps, grade_pct, rolling) in cases {

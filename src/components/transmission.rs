@@ -136,20 +136,43 @@ impl Transmission {
         s.down_low_mps + (s.down_high_mps - s.down_low_mps) * normal(throttle_pct)
     }
 
-    /// Next gear index from the current one (3.3.6.2, the Mathworks approach):
-    /// above the upshift speed go up, below the downshift speed go down.
-    /// Repeated until stable, so sparse route nodes may skip gears.
+    /// Next gear index from the current one (3.3.6.2, the Mathworks approach,
+    /// Eq 3-59/3-60): above the upshift speed go up, below the downshift
+    /// speed go down, repeated until stable, so sparse route nodes may skip
+    /// gears. `throttle_pct(g)` is the throttle the engine would need in gear
+    /// index `g` at this node.
+    ///
+    /// Deviation from 3.3.6.2, and why: the thesis takes the throttle of the
+    /// two previous nodes in the *current* gear, so that the lower throttle
+    /// after an upshift does not trigger the next shift at once. With the
+    /// throttle of the gear actually being considered that feedback cannot
+    /// arise, and the old one hunted (6, 6, 4, 6, 6, 4, … in a steady
+    /// 19 m/s climb of the Fusion), which made the fuel *drop* under more
+    /// load (tests/properties.rs). An upshift is also only taken into a gear
+    /// the schedule would not leave again at once.
     #[inline]
-    pub fn select_gear(&self, current: usize, v_mps: f64, throttle_pct: f64) -> usize {
+    pub fn select_gear(&self, current: usize, v_mps: f64, throttle_pct: impl Fn(usize) -> f64) -> usize {
         let n = self.gear_ratios.len();
-        let k = normal(throttle_pct);
-        let up = |g: usize| self.shifts[g].up_low_mps + (self.shifts[g].up_high_mps - self.shifts[g].up_low_mps) * k;
-        let down = |g: usize| self.shifts[g].down_low_mps + (self.shifts[g].down_high_mps - self.shifts[g].down_low_mps) * k;
         let mut g = current.min(n - 1);
-        while g + 1 < n && v_mps > up(g) {
+        while g + 1 < n && v_mps > self.upshift_mps(g, throttle_pct(g)) && v_mps >= self.downshift_mps(g + 1, throttle_pct(g + 1)) {
             g += 1;
         }
-        while g > 0 && v_mps < down(g) {
+        while g > 0 && v_mps < self.downshift_mps(g, throttle_pct(g)) {
+            g -= 1;
+        }
+        g
+    }
+
+    /// Kickdown: while the engine cannot deliver the torque in gear index
+    /// `g` (`beyond_wot(g)`) and the next lower gear keeps it at or below its
+    /// maximum speed (`within_speed(g − 1)`), take the lower gear. The thesis
+    /// leaves the engine above WOT with a warning (Table D-3's 8th-gear rows
+    /// hold 8th down to ~1200 rpm at full throttle); a real transmission
+    /// kicks down, and without it more load could mean less fuel (a lower
+    /// engine speed in a higher gear).
+    #[inline]
+    pub fn kickdown(&self, mut g: usize, beyond_wot: impl Fn(usize) -> bool, within_speed: impl Fn(usize) -> bool) -> usize {
+        while g > 0 && beyond_wot(g) && within_speed(g - 1) {
             g -= 1;
         }
         g
@@ -198,7 +221,7 @@ mod tests {
         let mut g = 0;
         for k in 0..40 {
             let v = k as f64;
-            g = t.select_gear(g, v, 20.0);
+            g = t.select_gear(g, v, |_| 20.0);
             assert!(g < 8);
         }
         assert!(g >= 5, "at 39 m/s and light throttle expect a high gear, got {}", g + 1);

@@ -17,14 +17,30 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
     let e = v.engine.as_ref().expect("conventional has an engine");
     let t = v.transmission.as_ref().expect("conventional has a transmission");
     let mut f = wheels_to_shaft(v, d, 0.0, 0.0);
-    let g = t.select_gear(st.gear, d.v_mean_mps, st.throttle_avg());
-    st.set_gear(g);
-    let w_e = if d.case == Case::Idle { e.idle_speed_rad_s } else { (t.gear_ratios[g] * d.shaft_rad_s).max(e.idle_speed_rad_s) };
+    // The transmission's input power does not depend on the gear (Eq 3-55:
+    // the loss is a torque at the output shaft), so it is known before the
+    // gear is chosen.
     if f.dl_in > 0.0 {
         f.trans_out = f.dl_in;
         f.trans_loss = t.loss_w(d.shaft_rad_s);
         f.trans_in = f.trans_out + f.trans_loss;
     }
+    let idle = d.case == Case::Idle;
+    let speed_in = |g: usize| if idle { e.idle_speed_rad_s } else { (t.gear_ratios[g] * d.shaft_rad_s).max(e.idle_speed_rad_s) };
+    // Eq 3-57 in the gear being considered.
+    let throttle_in = |g: usize| {
+        let w = speed_in(g);
+        (100.0 * f.trans_in / w / e.wot_torque_nm(w)).clamp(0.0, 100.0)
+    };
+    let g = t.select_gear(st.gear, d.v_mean_mps, throttle_in);
+    let p_out = f.trans_in + v.accessory_w;
+    let g = t.kickdown(
+        g,
+        |g| f.trans_in > 0.0 && p_out / speed_in(g) > e.wot_torque_nm(speed_in(g)) * (1.0 + 1e-9),
+        |g| t.gear_ratios[g] * d.shaft_rad_s <= e.max_speed_rad_s,
+    );
+    st.set_gear(g);
+    let w_e = speed_in(g);
     match d.case {
         Case::Idle => f.eng_idle = e.idle_power_w,
         Case::Brake => f.eng_decel = e.decel_power_w,
@@ -34,7 +50,6 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
     f.eng_out = f.trans_in + f.accessory + f.eng_idle + f.eng_decel;
     f.fuel = e.fuel_w(f.eng_out, w_e);
     f.eng_loss = f.fuel - f.eng_out;
-    let t_trans = f.trans_in / w_e;
     let t_wot = e.wot_torque_nm(w_e);
     let t_out = f.eng_out / w_e;
     if t_out > t_wot * (1.0 + 1e-9) {
@@ -46,6 +61,5 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
     st.engine_on = true;
     st.engine_rad_s = w_e;
     st.engine_torque_nm = t_out;
-    st.push_throttle(100.0 * t_trans / t_wot);
     f
 }

@@ -56,7 +56,10 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
         unreachable!("PHEV components are checked in Vehicle::from_spec")
     };
     let pre = c.motor_position == MotorPosition::Pre;
-    let g = t.select_gear(st.gear, d.v_mean_mps, st.throttle_avg());
+    // The PHEV keeps the thesis' throttle of the two previous nodes (3.4.4.3:
+    // with the engine on it is the engine's actual torque, charging included).
+    let thr = st.throttle_avg();
+    let g = t.select_gear(st.gear, d.v_mean_mps, |_| thr);
     st.set_gear(g);
     let gr = t.gear_ratios[g];
     let moving = d.case != Case::Idle;
