@@ -64,6 +64,31 @@ const EIGHT_SPEED: [Row; 8] = [
     Row { down_l: 5.0, down_h: 3.25, up_min: NA, up_max: NA },
 ];
 
+/// v > low + (high − low)·normal(throttle) (Eq 3-60), the throttle only
+/// evaluated when v lies between the 0 % and 100 % speeds.
+#[inline]
+fn above(v: f64, low: f64, high: f64, throttle: impl FnOnce() -> f64) -> bool {
+    if v > low.max(high) {
+        return true;
+    }
+    if v <= low.min(high) {
+        return false;
+    }
+    v > low + (high - low) * normal(throttle())
+}
+
+/// v ≥ low + (high − low)·normal(throttle), as `above`.
+#[inline]
+fn above_or_at(v: f64, low: f64, high: f64, throttle: impl FnOnce() -> f64) -> bool {
+    if v >= low.max(high) {
+        return true;
+    }
+    if v < low.min(high) {
+        return false;
+    }
+    v >= low + (high - low) * normal(throttle())
+}
+
 /// Normalised shift speed (Eq 3-59).
 #[inline]
 pub fn normal(throttle_pct: f64) -> f64 {
@@ -150,14 +175,27 @@ impl Transmission {
     /// 19 m/s climb of the Fusion), which made the fuel *drop* under more
     /// load (tests/properties.rs). An upshift is also only taken into a gear
     /// the schedule would not leave again at once.
+    ///
+    /// A shift speed lies between its 0 % and 100 % values, so where the
+    /// speed is outside that range the answer needs no throttle (and no
+    /// tanh): most nodes decide without evaluating Eq 3-59.
     #[inline]
     pub fn select_gear(&self, current: usize, v_mps: f64, throttle_pct: impl Fn(usize) -> f64) -> usize {
         let n = self.gear_ratios.len();
         let mut g = current.min(n - 1);
-        while g + 1 < n && v_mps > self.upshift_mps(g, throttle_pct(g)) && v_mps >= self.downshift_mps(g + 1, throttle_pct(g + 1)) {
+        let up = |g: usize| {
+            let s = &self.shifts[g];
+            above(v_mps, s.up_low_mps, s.up_high_mps, || throttle_pct(g))
+        };
+        // v < downshift speed of g ⇔ not (v ≥ it).
+        let down = |g: usize| {
+            let s = &self.shifts[g];
+            !above_or_at(v_mps, s.down_low_mps, s.down_high_mps, || throttle_pct(g))
+        };
+        while g + 1 < n && up(g) && !down(g + 1) {
             g += 1;
         }
-        while g > 0 && v_mps < self.downshift_mps(g, throttle_pct(g)) {
+        while g > 0 && down(g) {
             g -= 1;
         }
         g
