@@ -62,9 +62,15 @@ export const UNITS = {
   },
 };
 
+// One formatter per number of digits: toLocaleString with options builds a
+// new Intl.NumberFormat on every call (about a tenth of a vehicle change's
+// time went there).
+const FORMATS = new Map();
 export function num(v, digits = 1) {
   if (v === null || v === undefined || !Number.isFinite(v)) return '–';
-  return v.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits });
+  let f = FORMATS.get(digits);
+  if (!f) FORMATS.set(digits, f = new Intl.NumberFormat('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits }));
+  return f.format(v);
 }
 
 export function duration(s) {
