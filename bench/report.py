@@ -120,12 +120,14 @@ def main():
             veh = b.get("vehicle", "")
             for cyc in ("udds", "hwfet", "us06"):
                 if case == f"evaluate {cyc}":
-                    e = c.get(f"cycle/{veh}/{cyc}")
+                    # The same request natively (benches/model.rs `evaluate`):
+                    # vehicle from its spec, trace, series, balance, ranking.
+                    e = c.get(f"evaluate/{veh}/{cyc}")
                     if e and b.get("median_ms"):
                         ratios.append((veh, cyc, b["median_ms"] * 1e6 / e["median_ns"]))
         if ratios:
             worst = max(r[2] for r in ratios)
-            rows.append(("one `evaluate` through the boundary (serde in and out, per-node series) / native simulate, same cycle and vehicle, worst", "≤ 1.5×", f"{worst:.1f}×", worst <= 1.5))
+            rows.append(("one `evaluate` through the boundary (JSON and Float64Arrays in and out, per-node series) / the same `api::evaluate` natively, same cycle and vehicle, worst", "≤ 1.5×", f"{worst:.1f}×", worst <= 1.5))
         cbw = next((b for b in br.get("boundary", []) if b.get("case") == "evaluate udds charge_balance"), None)
         if cbw and cb:
             r = cbw["median_ms"] * 1e6 / cb["median_ns"]
@@ -208,13 +210,23 @@ def main():
 
 def explain(label):
     if "compressed" in label:
-        return "twiggy on the module with names kept: .rodata is 95 KB (the 11 presets as JSON text are 32 KB of it, 9 KB gzipped; the rest error messages and panic locations), GPX track building 14 KB, float formatting (dragon) 11 KB, serde_json and serde-wasm-bindgen deserializers 2-6 KB each for every struct, dlmalloc 5 KB; no single item dominates. The module carries the serde/serde_json code for the vehicle and route formats, the float formatting of error messages, roxmltree for GPX and the 11 presets as JSON text; wasm-opt -Oz and opt-level \"z\" are applied. Not yet reduced: candidates are moving preset parsing out of serde_json (a compact binary form at build time) and fewer monomorphised deserializers."
-    if "/ native" in label:
-        return "In the browser one `evaluate` of the UDDS costs about the same with 10 or 2000 series points, so the series is not what costs; the request's nodes cross as JS objects (serde-wasm-bindgen reads each field through the JS API) and the model itself runs several times slower as wasm32 than natively here (opt-level \"z\" for size; opt-level 3 measured no faster in a quick run). Tried and reverted: crossing as JSON text (JSON.stringify + serde_json in the module) was 2.7x slower in a quick run, because float formatting and parsing are slow in wasm. Not yet done: keep parsed routes inside the module (a handle per route) so an evaluation sends only ids, and pass nodes as Float64Array."
-    if "charge-balanced" in label:
-        return "The balancing needs about 14 full runs on the UDDS (bracket at the SOC window, Illinois regula falsi); one run costs about 70 µs. A closer first guess or reusing the first runs' mode sequence would cut it."
+        return ("twiggy on the module with names kept (2026-12-15): serde_json's deserializers, one per struct of the vehicle, route and request formats, are the largest part (about 40 % of the code before wasm-opt), then core's float formatting for error messages (20 KB) and serde_json's exact float parser (`float_roundtrip`, 9 KB gzipped). "
+                "Already taken out of the page's module: serde-wasm-bindgen (JSON text crosses instead, 15 KB gzipped), GPX import (into the on-demand module, 31 KB), the presets (fetched as data, 9 KB), the `Value`-based second copy of the vehicle deserializer (14 KB), the full `Summary` deserializer for re-ranking (6 KB).")
+    if "/ the same" in label or "/ native" in label:
+        return ("The boundary is no longer what costs: the request crosses as about 2 KB of JSON plus one Float64Array of nodes, the response as about 3.4 KB of JSON (3 µs to write natively) plus one Float64Array of series. "
+                "What remains is the model compiled for size. A CPU profile of the module in Node (names kept, 2026-12-15) puts 17 % of an evaluate in `electric_side`, 16 % in `Run::step`, 7 % in the series and about 5 % in `Vec::push`/indexing that opt-level \"z\" does not inline. "
+                "The same module at opt-level 3 ran the UDDS evaluate in 0.227 ms instead of 0.436 ms (2.6× native instead of 5×) and the charge balance in 1.84 ms instead of 2.75 ms (1.75×), but it is 169 KB gzipped, over the size target. "
+                "With this toolchain the two targets cannot both be met; the size target is kept, since every first visit pays it.")
+    if "charge-balanced PHEV UDDS, native" in label:
+        return ("The balance is a root search over the initial SOC on a function with jumps (the mode sequence changes): 13-14 evaluations on the UDDS (Illinois regula falsi with bisection steps). "
+                "Each evaluation now steps the powertrain alone over demands computed once (no ledger, trace or accounting), so a balance costs about 10.5 full runs instead of 14; the rest would need fewer evaluations, which the jumps resist.")
+    if "FASTSim" in label:
+        return "Follows the charge-balanced time above (the ecoroute side of this ratio is the whole balance divided by the UDDS's steps)."
+    if "re-simulate" in label:
+        return ("From the change event to the rebuilt ranking: the 10 evaluations through the boundary take about 4-5 ms of it; the rest is the page redrawing the ranking, the loss breakdown and five charts of 10 lines each "
+                "(a CPU profile puts lineChart's path building and the browser's own DOM and SVG work first).")
     if "ns per node" in label:
-        return "Per-node cost is dominated by the step itself (gear selection with one tanh, engine/motor equations, 24 ledger rows); the fixed cost per run (summary, balance table) adds a few ns per node on a 1370-node cycle."
+        return "Per-node cost is dominated by the step itself (gear selection, engine/motor equations, 24 ledger rows); the fixed cost per run (summary, balance table) adds a few ns per node on a short cycle; the figure moves by up to 2× with the machine's load (see above)."
     return "See the tables above."
 
 
