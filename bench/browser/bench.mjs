@@ -206,7 +206,7 @@ async function firstRanking(browser, url) {
       const res = performance.getEntriesByType('resource');
       const wasm = res.find((e) => e.name.endsWith('.wasm'));
       const app = res.find((e) => e.name.endsWith('/app.js'));
-      const idx = res.find((e) => e.name.endsWith('/routes/index.json'));
+      const idx = res.find((e) => /\/routes\/[^/]+\.csv$/.test(e.name));
       return { dom: window.__firstRow, frame: window.__firstRowFrame, dcl: nav ? nav.domContentLoadedEventEnd : null, ttfb: nav ? nav.responseStart : null, wasm: wasm ? wasm.responseEnd : null, wasmStart: wasm ? wasm.startTime : null, app: app ? app.startTime : null, idx: idx ? idx.startTime : null, rows: document.querySelectorAll('[data-testid=ranking] > *').length };
     });
     await ctx.close();
@@ -223,7 +223,7 @@ async function firstRanking(browser, url) {
     dom_content_loaded_ms: stats(dcl),
     wasm_fetch_start_ms: stats(wasmStart),
     wasm_downloaded_ms: stats(wasm),
-    // main() asks for routes/index.json right after `await init()` and presets(): the module is compiled and running by then.
+    // The first bundled route of the default comparison is requested after `await init()` and the presets' check: the module is compiled and running by then.
     wasm_ready_ms: stats(idx),
   };
 }
@@ -370,7 +370,7 @@ function printTable(r) {
   row('  DOMContentLoaded', r.page.dom_content_loaded_ms);
   row('  wasm fetch started', r.page.wasm_fetch_start_ms);
   row('  wasm downloaded', r.page.wasm_downloaded_ms);
-  row('  wasm ready (index.json requested)', r.page.wasm_ready_ms);
+  row('  wasm ready (first route requested)', r.page.wasm_ready_ms);
   row('re-rank 10 routes (slider)', r.page.rerank_10_ms);
   row('  next frame after it', r.page.rerank_10_frame_ms);
   for (const [v, s] of Object.entries(r.page.resimulate_10x2000_by_target_ms)) {
