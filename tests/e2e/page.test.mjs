@@ -390,8 +390,8 @@ test('a panic inside the model becomes a message, and a fresh module instance wo
     try { m.self_test_panic(); } catch (e) { trapped = e instanceof WebAssembly.RuntimeError; msg = m.last_panic(); }
     const fresh = await import(new URL('pkg/ecoroute.js?after-panic', location.href).href);
     await fresh.default();
-    const text = await (await fetch(new URL('presets/camaro-bev.json', location.href))).text();
-    return { trapped, msg, preset: JSON.parse(fresh.preset_info('presets/camaro-bev.json', text)).id, freshPanic: fresh.last_panic() ?? null };
+    const p = (await (await fetch(new URL('presets/all.json', location.href))).json()).presets.find((x) => x.file === 'presets/camaro-bev.json');
+    return { trapped, msg, preset: JSON.parse(fresh.preset_info(p.file, p.text)).id, freshPanic: fresh.last_panic() ?? null };
   });
   assert.ok(r.trapped, 'the panic should trap');
   assert.match(r.msg, /^internal error in the model: self-test panic \(on purpose\) \(at src\/wasm\.rs:\d+\)$/);
