@@ -49,7 +49,8 @@ fn effect_of(d: &diagnosis::Diagnosis, name: &str) -> Option<f64> {
 
 fn cal_text(c: &diagnosis::Calibration) -> String {
     let l: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
-    format!("{} (own gap {:+.1} % → {:+.1} %, noise band ±{:.1} %)", l.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct)
+    let d = c.discrepancy_gain_pct.map_or(String::new(), |g| format!(", discrepancy term: held-out error −{g:.1} %"));
+    format!("{} (own gap {:+.1} % → {:+.1} %{d}, noise band ±{:.1} %)", l.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct)
 }
 
 fn main() {

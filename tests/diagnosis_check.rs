@@ -30,10 +30,11 @@ fn withheld_effect_check_quick_set() {
     }
 }
 
-/// Known miss (docs/diagnosis.md): 51 % on the full set; the i3 is at 73 %,
-/// the Camry at 29 % because the thesis' engine model cannot follow the
-/// synthetic engine from stretch to stretch better than ±10 % after
-/// calibration, which hides effects of a few per cent of the fuel.
+/// Known miss (docs/diagnosis.md): 57 % on the full set (70 % on this quick
+/// subset); the i3 is at 80 %, its tyres and headwind traded with aero drag
+/// and each other under the elevation noise; the Camry at 33 % because the
+/// thesis' engine model follows the synthetic engine's fuel too loosely
+/// within seconds for effects of a few per cent of the fuel to show.
 #[test]
 #[ignore]
 fn withheld_effect_identification_meets_the_90_pct_target() {

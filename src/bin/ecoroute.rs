@@ -418,7 +418,8 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
     if !(0.0..=10.0).contains(&noise) {
         return Err(Failure::Usage(format!("--noise: expected a level from 0 to 10, got {noise}")));
     }
-    let r = diagnosis::check::run(&["i3-2014", "camry-2018"], noise, a.quick)?;
+    // A developer's seed offset (other trips than the reported set), if set.
+    let r = diagnosis::check::run_seeded(&["i3-2014", "camry-2018"], noise, a.quick, diagnosis::check::seed_offset_from_env())?;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
         return Ok(());

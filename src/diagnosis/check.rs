@@ -143,6 +143,22 @@ fn trip_of(t: &synth::SynthTrip) -> Result<measured::MeasuredTrip> {
 
 /// Runs the check for the given presets (ids) at a noise level.
 pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckReport> {
+    run_seeded(vehicle_ids, noise_level, quick, 0)
+}
+
+/// Environment variable a developer sets to shift every seed of the check
+/// (`ECOROUTE_CHECK_SEED_OFFSET=50000 ecoroute diagnose-check`): method work
+/// is tuned on trips of other seeds than the reported set (offset 0).
+pub const SEED_OFFSET_ENV: &str = "ECOROUTE_CHECK_SEED_OFFSET";
+
+/// The seed offset from [`SEED_OFFSET_ENV`] (0 when unset or unreadable).
+pub fn seed_offset_from_env() -> u64 {
+    std::env::var(SEED_OFFSET_ENV).ok().and_then(|s| s.trim().parse().ok()).unwrap_or(0)
+}
+
+/// [`run`] with every seed (calibration drive and test trips) shifted by
+/// `offset`: other driver wander and sensor noise, the same cars and effects.
+pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> Result<CheckReport> {
     let noise = Noise { level: noise_level };
     let mut cases = Vec::new();
     let mut calibrations = Vec::new();
@@ -151,10 +167,10 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckR
         let v = Vehicle::from_spec(&spec)?;
         let car = SynthCar::from_spec(&spec)?;
         let bev = v.engine.is_none();
-        let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, 1000 + vi as u64);
+        let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, offset + 1000 + vi as u64);
         let (adj, cal) = calibrate(&v, &trip_of(&cal_trip)?)?;
         calibrations.push(cal);
-        let mut seed = 1 + 10_000 * vi as u64;
+        let mut seed = offset + 1 + 10_000 * vi as u64;
         for target in targets(quick) {
             for inj in injections(bev, quick) {
                 seed += 1;

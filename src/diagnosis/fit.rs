@@ -281,3 +281,49 @@ fn finish(obs: &dyn Observer, base: &Vehicle, effects: Vec<EffectKind>, bounds: 
         .collect();
     Candidate { params, cv_sse: cv, score: cv * (1.0 + LAMBDA_PER_PARAM * p), heldout_sim: heldout, full_sim, fold_values }
 }
+
+/// Weighted least squares with a small ridge, for a linear term: minimises
+/// Σ w·(y − X·β)² + ridge·Σ (β_j·‖X_j‖)² over the rows `keep` selects (each
+/// column scaled to unit norm first, so the ridge treats them alike; it only
+/// stops nearly collinear columns from taking huge opposite coefficients).
+pub fn ridge_ls(x: &[Vec<f64>], y: &[f64], w: &[f64], keep: &dyn Fn(usize) -> bool, ridge: f64) -> Vec<f64> {
+    let p = x.first().map_or(0, |r| r.len());
+    let rows: Vec<usize> = (0..y.len()).filter(|&i| keep(i)).collect();
+    let norm: Vec<f64> = (0..p).map(|j| rows.iter().map(|&i| w[i] * x[i][j] * x[i][j]).sum::<f64>().sqrt().max(1e-300)).collect();
+    let mut a = vec![vec![0.0; p]; p];
+    let mut b = vec![0.0; p];
+    for &i in &rows {
+        for j in 0..p {
+            let xj = x[i][j] / norm[j];
+            b[j] += w[i] * xj * y[i];
+            for k in 0..p {
+                a[j][k] += w[i] * xj * x[i][k] / norm[k];
+            }
+        }
+    }
+    for (j, row) in a.iter_mut().enumerate() {
+        row[j] += ridge;
+    }
+    // Gaussian elimination with partial pivoting (p is small).
+    for c in 0..p {
+        let piv = (c..p).max_by(|&r, &s| a[r][c].abs().total_cmp(&a[s][c].abs())).unwrap_or(c);
+        a.swap(c, piv);
+        b.swap(c, piv);
+        if a[c][c].abs() < 1e-300 {
+            continue;
+        }
+        for r in c + 1..p {
+            let f = a[r][c] / a[c][c];
+            for k in c..p {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut beta = vec![0.0; p];
+    for c in (0..p).rev() {
+        let s: f64 = b[c] - (c + 1..p).map(|k| a[c][k] * beta[k]).sum::<f64>();
+        beta[c] = if a[c][c].abs() < 1e-300 { 0.0 } else { s / a[c][c] };
+    }
+    beta.iter().zip(&norm).map(|(b, n)| b / n).collect()
+}

@@ -15,6 +15,12 @@
 //!    the gap is larger.
 //! 4. Optionally the fitted effect is carried to a second trip of the same
 //!    car (`validate`).
+//!
+//! A calibration (`calibrate`) fits the car's constants on an effect-free
+//! trip and then a discrepancy term (`trip::Discrepancy`): what the
+//! calibrated model still misses there, linear in a few quantities of its own
+//! trace. It is added to the model for every later candidate, so the shape
+//! of that mismatch no longer competes with the effect being looked for.
 
 pub mod check;
 pub mod effects;
@@ -31,7 +37,7 @@ use crate::sim::Step;
 use crate::vehicle::Vehicle;
 use effects::EffectKind;
 use fit::{Candidate, Observer};
-pub use trip::{Channel, TripData};
+pub use trip::{Channel, Discrepancy, TripData};
 
 /// A gap within this (|measured − model| / measured) is within what the
 /// model and the measurement can be expected to agree to, %: the thesis'
@@ -46,6 +52,19 @@ pub const STRONG_IMPROVEMENT: f64 = 0.3;
 /// model can follow this car from one stretch to the next), within 3–10 %.
 pub const BAND_BLOCK_WINDOWS: usize = 30;
 pub const BAND_MAX_PCT: f64 = 10.0;
+/// The noise band of a whole trip of `n_windows` windows: the calibration's
+/// band is for a 5-minute block; stretch-to-stretch differences partly
+/// average out over a longer trip (as 1/√blocks if they were independent),
+/// and grow on a shorter one. Never below the thesis' ±3 % nor above the cap.
+pub fn trip_band_pct(block_band_pct: f64, n_windows: usize) -> f64 {
+    if block_band_pct <= NOISE_GAP_PCT {
+        return NOISE_GAP_PCT;
+    }
+    (block_band_pct * (BAND_BLOCK_WINDOWS as f64 / n_windows.max(1) as f64).sqrt()).clamp(NOISE_GAP_PCT, BAND_MAX_PCT)
+}
+/// Single candidates scoring within this share of the chosen model are
+/// named in the verdict's reason as runners-up.
+pub const RUNNER_UP_MARGIN: f64 = 0.05;
 /// Pairs are tried among this many best single effects.
 pub const PAIR_POOL: usize = 3;
 
@@ -124,8 +143,12 @@ pub struct Calibration {
     pub effects: Vec<ParamReport>,
     pub gap_before_pct: f64,
     pub gap_after_pct: f64,
-    /// The noise band it sets for diagnoses, ± %.
+    /// The noise band it sets for diagnoses, ± % (for a 5-minute stretch;
+    /// a trip's band scales with its length, `trip_band_pct`).
     pub noise_gap_pct: f64,
+    /// How much the discrepancy term lowered the calibration trip's held-out
+    /// squared error, % (None if it was not kept).
+    pub discrepancy_gain_pct: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -208,11 +231,15 @@ pub struct Adjusted {
     /// Constants of the car a calibration fixed: not offered as a trip's
     /// diagnosis afterwards (they do not change from trip to trip).
     pub fixed: Vec<EffectKind>,
+    /// What the calibrated model still misses on the calibration trip, as a
+    /// term linear in its own trace (`trip::Discrepancy`), if it predicted
+    /// held-out windows of that trip better.
+    pub discrepancy: Option<Discrepancy>,
 }
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new() }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();
@@ -281,7 +308,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let mut ranked: Vec<Candidate> = singles.into_iter().chain(pairs).collect();
     ranked.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
     let best = ranked.first().filter(|c| (calibrating || !c.any_at_bound()) && c.score < base.score);
-    let band = adj.noise_gap_pct;
+    let band = trip_band_pct(adj.noise_gap_pct, obs.measured().len());
     let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
     let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
     let (chosen, verdict, reason) = match best {
@@ -296,7 +323,17 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
                     s(*a).total_cmp(&s(*b))
                 });
                 let name = primary.map_or("unexplained", |e| e.name()).to_string();
-                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
+                // Near-collinear candidates (rolling resistance, headwind,
+                // aero drag, driveline loss on steady driving) can score
+                // alike: they are named as runners-up, not hidden.
+                let close: Vec<&str> = ranked
+                    .iter()
+                    .filter(|r| r.params.len() == 1 && !r.any_at_bound() && r.score <= (1.0 + RUNNER_UP_MARGIN) * c.score)
+                    .map(|r| r.params[0].effect.name())
+                    .filter(|n| !c.params.iter().any(|p| p.effect.name() == *n))
+                    .collect();
+                let tie = if close.is_empty() { String::new() } else { format!("; {} score{} within {:.0} % of it (hard to tell apart on this trip)", close.join(", "), if close.len() == 1 { "s" } else { "" }, 100.0 * RUNNER_UP_MARGIN) };
+                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
             }
         }
         None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
@@ -445,6 +482,53 @@ fn powertrain_constants(v: &Vehicle) -> Vec<EffectKind> {
     .collect()
 }
 
+/// Ridge of the discrepancy fit (relative to unit-norm columns).
+pub const DISCREPANCY_RIDGE: f64 = 1e-3;
+/// The discrepancy term is kept when it lowers the calibration trip's
+/// held-out error by more than this share (its coefficients are fitted on
+/// two folds and scored on the third, as every candidate is). Any held-out
+/// gain keeps it: its worth is less in the error (on the i3 the elevation
+/// noise dominates the windows) than in the shape it removes from every
+/// later residual — the speed-dependent mismatch that made rolling
+/// resistance look like headwind. A 5 % threshold dropped it for the i3.
+pub const DISCREPANCY_MIN_GAIN: f64 = 0.0;
+
+/// Fits the discrepancy term to the calibrated model's residual on its
+/// calibration trip by cross-validation; returns it with the held-out
+/// simulated windows, or None if it does not predict unseen windows better.
+fn fit_discrepancy(data: &TripData, adj: &Adjusted) -> Option<(Discrepancy, Vec<f64>, f64)> {
+    let (trace, e) = data.step_energies(&adj.vehicle, &adj.post);
+    let sim = data.windows_from_steps(&trace, &e);
+    let feats: Vec<[f64; trip::DISCREPANCY_FEATURES]> = trace.iter().map(|s| trip::step_features(&adj.vehicle, s)).collect();
+    let cols: Vec<Vec<f64>> = (0..trip::DISCREPANCY_FEATURES)
+        .map(|j| {
+            let ej: Vec<f64> = feats.iter().zip(&trace).map(|(f, s)| f[j] * s.dt_s).collect();
+            data.windows_from_steps(&trace, &ej)
+        })
+        .collect();
+    let n = sim.len();
+    let x: Vec<Vec<f64>> = (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect();
+    let r: Vec<f64> = data.measured_j.iter().zip(&sim).map(|(m, s)| m - s).collect();
+    let (w, fold) = (&data.weight, &data.fold);
+    let predict = |beta: &[f64], i: usize| x[i].iter().zip(beta).map(|(a, b)| a * b).sum::<f64>();
+    let mut heldout = sim.clone();
+    for k in 0..data.n_folds() {
+        let beta = fit::ridge_ls(&x, &r, w, &|i| fold[i] != k, DISCREPANCY_RIDGE);
+        for i in (0..n).filter(|&i| fold[i] == k) {
+            heldout[i] = sim[i] + predict(&beta, i);
+        }
+    }
+    let sse = |s: &[f64]| (0..n).map(|i| w[i] * (data.measured_j[i] - s[i]).powi(2)).sum::<f64>();
+    let (e_with, e_without) = (sse(&heldout), sse(&sim));
+    if !(e_with < (1.0 - DISCREPANCY_MIN_GAIN) * e_without) {
+        return None;
+    }
+    let beta = fit::ridge_ls(&x, &r, w, &|_| true, DISCREPANCY_RIDGE);
+    let mut b = [0.0; trip::DISCREPANCY_FEATURES];
+    b.copy_from_slice(&beta);
+    Some((Discrepancy { beta: b }, heldout, 100.0 * (1.0 - e_with / e_without.max(1e-300))))
+}
+
 /// Stages of a calibration: each adds the best single effect or pair on top
 /// of the previous ones while it lowers the held-out error by more than the
 /// penalty.
@@ -486,9 +570,19 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
         params.extend(effect_reports(&sel, &data)[i].params.clone());
         adj = adj.with(&c.effects());
     }
+    // The discrepancy term, fitted on the calibrated model's residual; the
+    // noise band is then judged on its held-out predictions.
+    let mut discrepancy_gain_pct = None;
+    let sim = match fit_discrepancy(&data, &adj) {
+        Some((d, heldout, gain)) => {
+            adj.discrepancy = Some(d);
+            discrepancy_gain_pct = Some(gain);
+            heldout
+        }
+        None => fit::evaluate(&WithFixed { inner: &data, post: adj.post.clone() }, &adj.vehicle, &[]),
+    };
     // The noise band from how the calibrated model's gap varies between
     // 5-minute blocks of the calibration trip.
-    let sim = fit::evaluate(&WithFixed { inner: &data, post: adj.post.clone() }, &adj.vehicle, &[]);
     let gaps: Vec<f64> = data
         .measured_j
         .chunks(BAND_BLOCK_WINDOWS)
@@ -499,14 +593,18 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
     let sd = if gaps.len() > 1 { (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / (gaps.len() - 1) as f64).sqrt() } else { 0.0 };
     adj.noise_gap_pct = (2.0 * sd).clamp(NOISE_GAP_PCT, BAND_MAX_PCT);
-    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct };
+    if adj.discrepancy.is_some() {
+        gap_after = gap_pct(m_sum, sim.iter().sum());
+    }
+    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct, discrepancy_gain_pct };
     Ok((adj, cal))
 }
 
 /// Diagnoses a measured trip for an (optionally calibrated) vehicle, and
 /// carries the chosen effect to a second trip when one is given.
 pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
-    let data = TripData::new(trip, &adj.vehicle)?;
+    let mut data = TripData::new(trip, &adj.vehicle)?;
+    data.discrepancy = adj.discrepancy.clone();
     let fuel = fuel_kj(&data, adj);
     let sel = select(&data, adj, fuel);
     let reports = effect_reports(&sel, &data);
@@ -536,7 +634,8 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     };
     let validation = match validate {
         Some(other) => {
-            let d2 = TripData::new(other, &adj.vehicle)?;
+            let mut d2 = TripData::new(other, &adj.vehicle)?;
+            d2.discrepancy = adj.discrepancy.clone();
             let wrapped = WithFixed { inner: &d2, post: adj.post.clone() };
             let m2: f64 = d2.measured_j.iter().sum();
             let s_before: f64 = fit::evaluate(&wrapped, &adj.vehicle, &[]).iter().sum();
@@ -548,6 +647,9 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     let mut notes = data.notes.clone();
     if !adj.applied.is_empty() {
         notes.push(format!("vehicle calibrated first with {}", adj.applied.iter().map(|(e, x)| format!("{} = {x:.3}", e.name())).collect::<Vec<_>>().join(", ")));
+    }
+    if adj.discrepancy.is_some() {
+        notes.push("the calibration's discrepancy term (what the calibrated model still missed on its trip, linear in speed and flat-road power) is added to the model".into());
     }
     Ok(Diagnosis {
         trip: data.name.clone(),

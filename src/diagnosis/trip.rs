@@ -40,6 +40,44 @@ pub const MAX_TRIP_S: f64 = 86_400.0;
 /// Speeds below this are standstill (sensor noise at rest), m/s.
 pub const STANDSTILL_MPS: f64 = 0.1;
 
+/// Quantities of the model's own 1 Hz trace a calibration's discrepancy
+/// term is linear in (see [`Discrepancy`]).
+pub const DISCREPANCY_FEATURES: usize = 7;
+
+/// What a calibrated model still misses on its calibration trip, as a power
+/// linear in a few quantities of the model's own trace: a constant, v, v²,
+/// v³ (speed-dependent losses the motor/engine coefficients and the
+/// coast-down split do not follow), the positive and negative power to move
+/// the car on the flat, and the square of the positive one (load-dependent
+/// losses). The flat-road power leaves the grade out on purpose: a
+/// calibration drive is flat, and the grade there is only elevation noise,
+/// which a grade-dependent term would learn to cancel (and then cancel real
+/// hills). Fitted once, on the calibration trip, and added to the model for
+/// every candidate of every later diagnosis: a property of the car and the
+/// model, not of a trip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discrepancy {
+    /// Coefficient of each feature (power per unit of the feature).
+    pub beta: [f64; DISCREPANCY_FEATURES],
+}
+
+/// The discrepancy features of one step (powers or per-second quantities;
+/// multiply by dt for energies).
+pub fn step_features(v: &Vehicle, s: &Step) -> [f64; DISCREPANCY_FEATURES] {
+    let u = 0.5 * (s.speed_start_mps + s.speed_end_mps);
+    let g = s.grade_pct / 100.0;
+    let grade_w = v.glider.mass_kg * 9.80665 * g / (1.0 + g * g).sqrt() * u;
+    let p = s.tractive_w - grade_w;
+    let pos = p.max(0.0);
+    [1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4]
+}
+
+impl Discrepancy {
+    pub fn power_w(&self, v: &Vehicle, s: &Step) -> f64 {
+        step_features(v, s).iter().zip(&self.beta).map(|(f, b)| f * b).sum()
+    }
+}
+
 /// Which measured energy the model is compared with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -79,6 +117,8 @@ pub struct TripData {
     pub cum_j: Vec<f64>,
     pub notes: Vec<String>,
     pub mean_ambient_c: Option<f64>,
+    /// A calibration's discrepancy term, added to the model's energy.
+    pub discrepancy: Option<Discrepancy>,
 }
 
 /// A fuel channel as chemical power, W, with the vehicle's fuel (Table 3-11:
@@ -233,7 +273,7 @@ impl TripData {
         let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
         let weight = measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect();
         let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64);
-        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c })
+        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c, discrepancy: None })
     }
 
     /// Simulates with the trace; the model's energy of the compared channel
@@ -255,6 +295,11 @@ impl TripData {
                 Channel::Fuel => f,
                 Channel::FuelAndBattery => f + b,
             });
+        }
+        if let Some(d) = &self.discrepancy {
+            for (ek, st) in e.iter_mut().zip(&trace) {
+                *ek += d.power_w(v, st) * st.dt_s;
+            }
         }
         if self.channel != Channel::Battery {
             for &(eff, x) in post {
