@@ -396,7 +396,7 @@ fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
 }
 
 impl Run {
-    #[inline]
+    #[inline(always)]
     /// `kin` = [start speed, end speed, acceleration, grade %] of the step.
     fn step(&mut self, v: &Vehicle, d: &Demand, kin: [f64; 4], record: bool) {
         let [va, vb, accel, grade] = kin;

@@ -64,35 +64,37 @@ const EIGHT_SPEED: [Row; 8] = [
     Row { down_l: 5.0, down_h: 3.25, up_min: NA, up_max: NA },
 ];
 
-/// v > low + (high − low)·normal(throttle) (Eq 3-60), the throttle only
-/// evaluated when v lies between the 0 % and 100 % speeds.
+/// v > low + (high − low)·k (Eq 3-60, k = Eq 3-59's normalised shift speed
+/// in 0..1), k only evaluated when v lies between the 0 % and 100 % speeds.
 #[inline]
-fn above(v: f64, low: f64, high: f64, throttle: impl FnOnce() -> f64) -> bool {
+fn above(v: f64, low: f64, high: f64, k: impl FnOnce() -> f64) -> bool {
     if v > low.max(high) {
         return true;
     }
     if v <= low.min(high) {
         return false;
     }
-    v > low + (high - low) * normal(throttle())
+    v > low + (high - low) * k()
 }
 
-/// v ≥ low + (high − low)·normal(throttle), as `above`.
+/// v ≥ low + (high − low)·k, as `above`.
 #[inline]
-fn above_or_at(v: f64, low: f64, high: f64, throttle: impl FnOnce() -> f64) -> bool {
+fn above_or_at(v: f64, low: f64, high: f64, k: impl FnOnce() -> f64) -> bool {
     if v >= low.max(high) {
         return true;
     }
     if v < low.min(high) {
         return false;
     }
-    v >= low + (high - low) * normal(throttle())
+    v >= low + (high - low) * k()
 }
 
 /// Normalised shift speed (Eq 3-59).
 #[inline]
 pub fn normal(throttle_pct: f64) -> f64 {
-    ((throttle_pct / 10.0 - 5.0).tanh() + 1.0) / 2.0
+    // (tanh(x) + 1)/2 = 1/(1 + e^(−2x)): the same curve with one exp, which
+    // costs a fraction of tanh (the dearest call of a conventional step).
+    1.0 / (1.0 + (10.0 - throttle_pct / 5.0).exp())
 }
 
 impl Transmission {
@@ -183,19 +185,24 @@ impl Transmission {
     pub fn select_gear(&self, current: usize, v_mps: f64, throttle_pct: impl Fn(usize) -> f64) -> usize {
         let n = self.gear_ratios.len();
         let mut g = current.min(n - 1);
-        let up = |g: usize| {
-            let s = &self.shifts[g];
-            above(v_mps, s.up_low_mps, s.up_high_mps, || throttle_pct(g))
+        // Eq 3-59 at most once per gear and node (the up and down checks of
+        // a gear share its throttle): tanh is the dearest thing in the step.
+        let mut memo = [f64::NAN; 16];
+        let mut k = |g: usize| {
+            if memo[g].is_nan() {
+                memo[g] = normal(throttle_pct(g));
+            }
+            memo[g]
         };
-        // v < downshift speed of g ⇔ not (v ≥ it).
-        let down = |g: usize| {
-            let s = &self.shifts[g];
-            !above_or_at(v_mps, s.down_low_mps, s.down_high_mps, || throttle_pct(g))
-        };
-        while g + 1 < n && up(g) && !down(g + 1) {
+        let sh = &self.shifts;
+        // v < the downshift speed of g ⇔ not (v ≥ it).
+        while g + 1 < n
+            && above(v_mps, sh[g].up_low_mps, sh[g].up_high_mps, || k(g))
+            && above_or_at(v_mps, sh[g + 1].down_low_mps, sh[g + 1].down_high_mps, || k(g + 1))
+        {
             g += 1;
         }
-        while g > 0 && down(g) {
+        while g > 0 && !above_or_at(v_mps, sh[g].down_low_mps, sh[g].down_high_mps, || k(g)) {
             g -= 1;
         }
         g
@@ -247,6 +254,15 @@ mod tests {
             let r = EIGHT_SPEED[g];
             assert!((r.up_min * s_min - up0_post[g]).abs() < 1.0, "gear {g}");
             assert!((r.up_max * s_max - up100[g]).abs() < 0.5);
+        }
+    }
+
+    #[test]
+    fn normal_is_eq_3_59() {
+        for k in 0..=200 {
+            let t = k as f64 * 0.5;
+            let eq = ((t / 10.0 - 5.0).tanh() + 1.0) / 2.0;
+            assert!((normal(t) - eq).abs() < 1e-15, "{t}: {} vs {eq}", normal(t));
         }
     }
 

@@ -5,7 +5,7 @@ use super::{electric_side, wheels_to_shaft, Demand};
 use crate::sim::{Flows, State, Warnings};
 use crate::vehicle::Vehicle;
 
-#[inline]
+#[inline(always)]
 pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows {
     let m = v.motor.as_ref().expect("BEV has a motor (checked in Vehicle::from_spec)");
     let w_m = d.shaft_rad_s;

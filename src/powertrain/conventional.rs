@@ -12,7 +12,7 @@ use crate::balance::Case;
 use crate::sim::{Flows, State, Warnings, WarningKind};
 use crate::vehicle::Vehicle;
 
-#[inline]
+#[inline(always)]
 pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows {
     let e = v.engine.as_ref().expect("conventional has an engine");
     let t = v.transmission.as_ref().expect("conventional has a transmission");

@@ -50,7 +50,7 @@ impl Mode {
     }
 }
 
-#[inline]
+#[inline(always)]
 pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows {
     let (Some(e), Some(t), Some(m), Some(b), Some(c)) = (&v.engine, &v.transmission, &v.motor, &v.battery, &v.control) else {
         unreachable!("PHEV components are checked in Vehicle::from_spec")
