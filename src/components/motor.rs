@@ -145,7 +145,14 @@ impl Motor {
         if speed_rad_s <= 0.0 {
             return power_w == 0.0;
         }
-        (power_w / speed_rad_s).abs() <= self.available_torque_nm(speed_rad_s) * (1.0 + 1e-9)
+        // |P/ω| ≤ T_avail(ω) ⇔ |P| ≤ T_avail(ω)·ω for ω > 0: the same test
+        // without two divisions (this runs on every electric step).
+        let limit_w = if speed_rad_s <= self.base_speed_rad_s {
+            self.max_torque_nm * speed_rad_s
+        } else {
+            self.peak_power_w.min(self.max_torque_nm * speed_rad_s)
+        };
+        power_w.abs() <= limit_w * (1.0 + 1e-9)
     }
 }
 
