@@ -226,7 +226,9 @@ def explain(label):
         return ("From the change event to the rebuilt ranking: the 10 evaluations through the boundary take about 4-5 ms of it; the rest is the page redrawing the ranking, the loss breakdown and five charts of 10 lines each "
                 "(a CPU profile puts lineChart's path building and the browser's own DOM and SVG work first).")
     if "ns per node" in label:
-        return "Per-node cost is dominated by the step itself (gear selection, engine/motor equations, 24 ledger rows); the fixed cost per run (summary, balance table) adds a few ns per node on a short cycle; the figure moves by up to 2× with the machine's load (see above)."
+        return ("On 2026-12-15 the same code measured 50.9 and 80.9 ns per node for camaro-conv on the UDDS in two consecutive full runs (57.5 and 91.3 µs): the figure sits at the target and moves with the machine's load (see above). "
+                "Profile (perf, cpu-clock, 2026-12-15, camaro-conv UDDS): the inlined step is about 60 % and libm's tanh/expm1 for Eq 3-59 took about 31 % until it became a logistic with one exp (Eq 3-59 is the same curve: tested to 1e-15); "
+                "choosing the gear with the throttle of the gear considered and kicking down beyond WOT (so more load never lowers the fuel, tests/properties.rs) cost about 20 µs per UDDS run before Eq 3-59 was evaluated once per gear and node and cheaply (A/B against the previous commit: 52 µs before, 72 µs, then 57 µs).")
     return "See the tables above."
 
 
