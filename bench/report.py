@@ -88,6 +88,8 @@ def main():
     cb = c.get("charge_balanced/camaro-phev/udds")
     if cb:
         rows.append(("charge-balanced PHEV UDDS, native", "< 1 ms", fmt_us(cb["median_ns"]), cb["median_ns"] < 1e6))
+    # Not a timing: asserted by a test with a counting allocator (run by scripts/test.sh).
+    rows.append(("heap allocations per node in the hot loop (tests/alloc.rs: 3× the route, the same allocations, every powertrain, trace and charge balancing on and off)", "none", "none (asserted)", True))
     fs_ok = fs and fs.get("available")
     if fs_ok:
         for pt, id_ in [("conventional", "camaro-conv"), ("bev", "camaro-bev"), ("hev", "camaro-phev")]:
