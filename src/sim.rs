@@ -383,14 +383,17 @@ fn for_each_demand(v: &Vehicle, route: &Route, mut f: impl FnMut(&Demand, [f64; 
 /// steps alone, without the ledger, trace or accounting a full run keeps
 /// (the same steps in the same order, so the same SOC as `run`).
 fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
+    if v.kind == PowertrainKind::Conventional {
+        return soc_i; // no battery
+    }
     let mut state = State::new(soc_i);
     let mut warnings = Warnings::default();
     for d in demands {
-        match v.kind {
-            PowertrainKind::Phev => powertrain::phev::step(v, &mut state, d, &mut warnings),
-            PowertrainKind::Bev => powertrain::bev::step(v, &mut state, d, &mut warnings),
-            PowertrainKind::Conventional => return soc_i,
-        };
+        if v.kind == PowertrainKind::Phev {
+            powertrain::phev::step(v, &mut state, d, &mut warnings);
+        } else {
+            powertrain::bev::step(v, &mut state, d, &mut warnings);
+        }
     }
     state.soc_pct
 }

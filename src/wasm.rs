@@ -161,11 +161,13 @@ pub struct Evaluation {
 #[cfg(not(feature = "diagnose-module"))]
 #[wasm_bindgen]
 impl Evaluation {
-    pub fn json(&self) -> String {
-        self.json.clone()
+    /// The response JSON, handed over (a second call returns "").
+    pub fn json(&mut self) -> String {
+        std::mem::take(&mut self.json)
     }
-    pub fn series(&self) -> Vec<f64> {
-        self.series.clone()
+    /// The packed series, handed over (a second call returns an empty array).
+    pub fn series(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.series)
     }
 }
 

@@ -5,7 +5,7 @@
 //! Its own test binary, so no other test's allocations are counted.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use ecoroute::io::route_csv;
 use ecoroute::sim::{simulate, SimOptions};
@@ -13,18 +13,25 @@ use ecoroute::{presets, Vehicle};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+// Per thread: the test harness's own threads allocate at times of their own.
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -33,9 +40,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::Relaxed) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]
@@ -53,6 +60,7 @@ fn allocations_do_not_grow_with_the_number_of_nodes() {
             let (mut w_short, mut w_long) = (0, 0);
             let n_short = allocations(|| w_short = simulate(&v, &short, &opts).unwrap().warnings.len());
             let n_long = allocations(|| w_long = simulate(&v, &long, &opts).unwrap().warnings.len());
+            assert!(n_short > 0, "the counter sees this thread's allocations");
             assert_eq!((w_short, w_long), (0, 0), "{id}: warnings allocate (once per kind), so these routes must have none");
             assert_eq!(n_long, n_short, "{id}, trace {record_trace}, balance {charge_balance}: {n_short} allocations for {} nodes, {n_long} for {}", short.nodes.len(), long.nodes.len());
         }

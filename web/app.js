@@ -36,18 +36,28 @@ let ranking = null;
 // ---------------------------------------------------------------- model calls
 
 let recreating = null;
-function call(name, ...args) {
+
+/**
+ * Calls `mod[name]`. A trap (WebAssembly.RuntimeError) becomes a readable
+ * Error with the module's last panic message, after `restart()` has begun
+ * re-creating the module; `what` names it and `kept` says what survives.
+ */
+function guarded(mod, name, args, restart, what, kept) {
   try {
-    return eco[name](...args);
+    return mod[name](...args);
   } catch (e) {
     if (e instanceof WebAssembly.RuntimeError) {
       let msg = e.message;
-      try { msg = eco.last_panic() || msg; } catch { /* the module is gone */ }
-      recreating = recreate();
-      throw new Error(`The model stopped with an internal error (${msg}). It has been restarted; your routes and vehicle are kept.`);
+      try { msg = mod.last_panic() || msg; } catch { /* the module is gone */ }
+      restart();
+      throw new Error(`${what} stopped with an internal error (${msg}). It has been restarted; ${kept} are kept.`);
     }
     throw e instanceof Error ? e : new Error(String(e));
   }
+}
+
+function call(name, ...args) {
+  return guarded(eco, name, args, () => { recreating = recreate(); }, 'The model', 'your routes and vehicle');
 }
 
 async function recreate() {
@@ -73,18 +83,7 @@ function loadDiagnosis(fresh) {
 }
 async function callDiagnosis(name, ...args) {
   if (!diag) await (diagLoading || loadDiagnosis(false));
-  try {
-    return diag[name](...args);
-  } catch (e) {
-    if (e instanceof WebAssembly.RuntimeError) {
-      let msg = e.message;
-      try { msg = diag.last_panic() || msg; } catch { /* the module is gone */ }
-      diag = null;
-      loadDiagnosis(true);
-      throw new Error(`The diagnosis and GPX module stopped with an internal error (${msg}). It has been restarted; your trips, routes and vehicle are kept.`);
-    }
-    throw e instanceof Error ? e : new Error(String(e));
-  }
+  return guarded(diag, name, args, () => { diag = null; loadDiagnosis(true); }, 'The diagnosis and GPX module', 'your trips, routes and vehicle');
 }
 
 // Test hook: with `?selftest` in the address the page offers a way to make

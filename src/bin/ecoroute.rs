@@ -419,7 +419,12 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         return Err(Failure::Usage(format!("--noise: expected a level from 0 to 10, got {noise}")));
     }
     // A developer's seed offset (other trips than the reported set), if set.
-    let r = diagnosis::check::run_seeded(&["i3-2014", "camry-2018"], noise, a.quick, diagnosis::check::seed_offset_from_env())?;
+    const SEED_OFFSET: &str = "ECOROUTE_CHECK_SEED_OFFSET";
+    let offset = match std::env::var(SEED_OFFSET) {
+        Err(_) => 0,
+        Ok(s) => s.trim().parse().map_err(|_| Error::input(SEED_OFFSET, format!("expected a whole number of at least 0, got `{s}`")))?,
+    };
+    let r = diagnosis::check::run_seeded(&["i3-2014", "camry-2018"], noise, a.quick, offset)?;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
         return Ok(());

@@ -149,20 +149,6 @@ impl Transmission {
         Ok(Transmission { gear_ratios: s.gear_ratios.clone(), torque_loss_nm, delta_h_rpm: dh, delta_l_rpm: dl, shifts })
     }
 
-    /// Upshift speed out of gear index `g` at a throttle (Eq 3-60), m/s.
-    #[inline]
-    pub fn upshift_mps(&self, g: usize, throttle_pct: f64) -> f64 {
-        let s = &self.shifts[g];
-        s.up_low_mps + (s.up_high_mps - s.up_low_mps) * normal(throttle_pct)
-    }
-
-    /// Downshift speed out of gear index `g` at a throttle (Eq 3-60), m/s.
-    #[inline]
-    pub fn downshift_mps(&self, g: usize, throttle_pct: f64) -> f64 {
-        let s = &self.shifts[g];
-        s.down_low_mps + (s.down_high_mps - s.down_low_mps) * normal(throttle_pct)
-    }
-
     /// Next gear index from the current one (3.3.6.2, the Mathworks approach,
     /// Eq 3-59/3-60): above the upshift speed go up, below the downshift
     /// speed go down, repeated until stable, so sparse route nodes may skip

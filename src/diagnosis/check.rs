@@ -146,18 +146,10 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckR
     run_seeded(vehicle_ids, noise_level, quick, 0)
 }
 
-/// Environment variable a developer sets to shift every seed of the check
-/// (`ECOROUTE_CHECK_SEED_OFFSET=50000 ecoroute diagnose-check`): method work
-/// is tuned on trips of other seeds than the reported set (offset 0).
-pub const SEED_OFFSET_ENV: &str = "ECOROUTE_CHECK_SEED_OFFSET";
-
-/// The seed offset from [`SEED_OFFSET_ENV`] (0 when unset or unreadable).
-pub fn seed_offset_from_env() -> u64 {
-    std::env::var(SEED_OFFSET_ENV).ok().and_then(|s| s.trim().parse().ok()).unwrap_or(0)
-}
-
 /// [`run`] with every seed (calibration drive and test trips) shifted by
 /// `offset`: other driver wander and sensor noise, the same cars and effects.
+/// Method work is tuned on other offsets than the reported set (0); the CLI
+/// takes it from `ECOROUTE_CHECK_SEED_OFFSET`.
 pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> Result<CheckReport> {
     let noise = Noise { level: noise_level };
     let mut cases = Vec::new();

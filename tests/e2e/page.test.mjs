@@ -769,7 +769,7 @@ test('offline: after one visit the page ranks and diagnoses with the server gone
     const c = await caches.open((await caches.keys()).find((k) => k.startsWith('ecoroute-')));
     return (await c.keys()).map((r) => new URL(r.url).pathname);
   });
-  for (const f of ['/pkg/ecoroute_bg.wasm', '/pkg-diagnose/ecoroute_bg.wasm', '/diagnose.js', '/routes/udds.csv']) assert.ok(cached.includes(f), `${f} cached (${cached.length} entries)`);
+  for (const f of ['/pkg/ecoroute_bg.wasm', '/pkg-diagnose/ecoroute_bg.wasm', '/diagnose.js', '/model.js', '/presets/all.json', '/routes/udds.csv']) assert.ok(cached.includes(f), `${f} cached (${cached.length} entries)`);
   await own.close();
   await page.reload();
   await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });

@@ -34,7 +34,7 @@ pub fn evaluate_and_rerank() {
     let nodes = route["nodes"].as_array().unwrap();
     let packed: Vec<f64> = nodes.iter().flat_map(|n| ["distance_m", "speed_mps", "grade_pct", "idle_s"].map(|k| n[k].as_f64().unwrap())).collect();
     let req = serde_json::json!({ "vehicle": spec, "routes": [{ "name": route["name"], "nodes": [] }], "weight": 0.5 });
-    let out = wasm::evaluate(&req.to_string(), &[nodes.len() as u32], &packed).unwrap();
+    let mut out = wasm::evaluate(&req.to_string(), &[nodes.len() as u32], &packed).unwrap();
     let res = json(&out.json());
     let summary = &res["results"][0]["summary"];
     assert!(summary["grid_kj"].as_f64().unwrap() > 0.0);
