@@ -46,6 +46,10 @@ pub struct CaseResult {
     pub gap_before_pct: f64,
     pub gap_after_pct: f64,
     pub seed: u64,
+    /// The best-ranked candidate and the significance of its held-out gain.
+    pub best_candidate: Option<String>,
+    pub best_z: Option<f64>,
+    pub best_improvement_pct: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -202,6 +206,9 @@ fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, seed: u64) 
         gap_before_pct: d.gap_before_pct,
         gap_after_pct: d.gap_after_pct,
         seed,
+        best_candidate: d.effects.first().map(|e| e.name.clone()),
+        best_z: d.effects.first().and_then(|e| e.heldout_z),
+        best_improvement_pct: d.effects.first().map(|e| e.fit_improvement_pct),
     })
 }
 

@@ -165,6 +165,16 @@ impl EffectKind {
         }
     }
 
+    /// Road load and mass: measured for the car (coast-down A/B/C, test
+    /// weight), so a calibration does not fit them — what differs on a trip
+    /// (payload, wind, tyres) is what a diagnosis looks for, and a
+    /// calibration that fitted them absorbed the powertrain's mismatch into
+    /// the road load (the synthetic Camry's C_D·A came out × 0.64, which
+    /// then made every headwind look 1.6× weaker).
+    pub fn is_road_load(self) -> bool {
+        matches!(self, EffectKind::Mass | EffectKind::AeroDrag | EffectKind::Headwind | EffectKind::RollingResistance)
+    }
+
     /// A constant of the car rather than an effect of a trip: used to
     /// calibrate, not offered as a diagnosis.
     pub fn is_calibration_only(self) -> bool {

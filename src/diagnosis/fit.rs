@@ -10,6 +10,7 @@
 //! buy at least λ of the held-out error to be chosen.
 
 use super::effects::EffectKind;
+use super::noise::DriftNoise;
 use crate::vehicle::Vehicle;
 
 /// Penalty per parameter on the cross-validated error (10 %).
@@ -31,6 +32,11 @@ pub trait Observer {
     /// the model and the measurement may differ by there.
     fn weight(&self) -> &[f64];
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64>;
+    /// Correlated noise the squared error is whitened for (a calibration's
+    /// elevation drift), if any.
+    fn noise(&self) -> Option<&DriftNoise> {
+        None
+    }
 }
 
 /// Simulated energies per observation for a base vehicle plus effects.
@@ -54,23 +60,61 @@ enum Subset {
     All,
 }
 
-fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
+/// Each observation's weighted squared error (0 outside the subset): of
+/// the residual itself, or of its innovation when the observer has a drift
+/// noise model (generalised least squares, `noise::DriftNoise`).
+fn errors(obs: &dyn Observer, sim: &[f64], s: Subset) -> Vec<f64> {
     let m = obs.measured();
     let f = obs.fold();
     let w = obs.weight();
-    let mut acc = 0.0;
-    for i in 0..m.len() {
-        let keep = match s {
-            Subset::AllBut(k) => f[i] != k,
-            Subset::All => true,
-        };
-        if keep {
-            let r = m[i] - sim[i];
-            acc += w[i] * r * r;
+    let keep = |i: usize| match s {
+        Subset::AllBut(k) => f[i] != k,
+        Subset::All => true,
+    };
+    match obs.noise() {
+        Some(n) => {
+            let r: Vec<f64> = m.iter().zip(sim).map(|(a, b)| a - b).collect();
+            let (t, _) = n.innovations(&r, &keep);
+            t.iter().zip(w).map(|(t, w)| w * t).collect()
+        }
+        None => (0..m.len()).map(|i| if keep(i) { w[i] * (m[i] - sim[i]).powi(2) } else { 0.0 }).collect(),
+    }
+}
+
+fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
+    errors(obs, sim, s).iter().sum()
+}
+
+/// How sure it is that `better` predicts held-out observations better than
+/// `base`: the gain in weighted squared error, summed per block of
+/// consecutive observations of one fold (neighbouring windows are
+/// correlated; a fold's blocks are what the cross-validation leaves out),
+/// as a t statistic over the blocks — mean gain / its standard error. About
+/// 0 (or below) when `better` only fits noise, large when it predicts every
+/// stretch of the trip better. None with fewer than [`MIN_BLOCKS`] blocks.
+pub fn heldout_z(obs: &dyn Observer, base: &[f64], better: &[f64]) -> Option<f64> {
+    let f = obs.fold();
+    let (e0, e1) = (errors(obs, base, Subset::All), errors(obs, better, Subset::All));
+    let mut gains: Vec<f64> = Vec::new();
+    for i in 0..f.len() {
+        let g = e0[i] - e1[i];
+        if i > 0 && f[i] == f[i - 1] {
+            *gains.last_mut().expect("a block is open") += g;
+        } else {
+            gains.push(g);
         }
     }
-    acc
+    let n = gains.len();
+    if n < MIN_BLOCKS {
+        return None;
+    }
+    let mean = gains.iter().sum::<f64>() / n as f64;
+    let var = gains.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    Some(if var > 0.0 { mean / (var / n as f64).sqrt() } else if mean > 0.0 { f64::INFINITY } else { 0.0 })
 }
+
+/// Fewest blocks a held-out gain's significance is judged on.
+pub const MIN_BLOCKS: usize = 6;
 
 /// One fitted parameter.
 #[derive(Debug, Clone, PartialEq)]
@@ -246,8 +290,7 @@ fn finish(obs: &dyn Observer, base: &Vehicle, effects: Vec<EffectKind>, bounds: 
             }
         }
     }
-    let w = obs.weight();
-    let cv: f64 = (0..m.len()).map(|i| w[i] * (m[i] - heldout[i]).powi(2)).sum();
+    let cv = sse(obs, &heldout, Subset::All);
     let n = m.len() as f64;
     let p = effects.len() as f64;
     let sse_full = sse(obs, &full_sim, Subset::All);
@@ -326,4 +369,70 @@ pub fn ridge_ls(x: &[Vec<f64>], y: &[f64], w: &[f64], keep: &dyn Fn(usize) -> bo
         beta[c] = if a[c][c].abs() < 1e-300 { 0.0 } else { s / a[c][c] };
     }
     beta.iter().zip(&norm).map(|(b, n)| b / n).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Observations with fixed folds in blocks of 3 and unit weights.
+    struct Fixed {
+        m: Vec<f64>,
+        f: Vec<usize>,
+        w: Vec<f64>,
+        noise: Option<DriftNoise>,
+    }
+    impl Observer for Fixed {
+        fn measured(&self) -> &[f64] {
+            &self.m
+        }
+        fn fold(&self) -> &[usize] {
+            &self.f
+        }
+        fn n_folds(&self) -> usize {
+            3
+        }
+        fn weight(&self) -> &[f64] {
+            &self.w
+        }
+        fn simulate(&self, _: &Vehicle, _: &[(EffectKind, f64)]) -> Vec<f64> {
+            vec![0.0; self.m.len()]
+        }
+        fn noise(&self) -> Option<&DriftNoise> {
+            self.noise.as_ref()
+        }
+    }
+
+    fn obs(n: usize, noise: Option<DriftNoise>) -> Fixed {
+        // A measured 1.0 everywhere with an alternating ±0.3 on top.
+        let m = (0..n).map(|i| 1.0 + if i % 2 == 0 { 0.3 } else { -0.3 }).collect();
+        Fixed { m, f: (0..n).map(|i| (i / 3) % 3).collect(), w: vec![1.0; n], noise }
+    }
+
+    #[test]
+    fn heldout_z_is_large_for_a_real_gain_and_small_for_none() {
+        let o = obs(60, None);
+        let base = vec![0.0; 60];
+        let right = vec![1.0; 60];
+        let z = heldout_z(&o, &base, &right).expect("20 blocks");
+        assert!(z > 10.0, "{z}");
+        assert!(heldout_z(&o, &base, &base).expect("20 blocks").abs() < 1e-12);
+        // Better on half the blocks, much worse on the other half: negative.
+        let mixed: Vec<f64> = (0..60).map(|i| if (i / 3) % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        assert!(heldout_z(&o, &base, &mixed).expect("20 blocks") < 0.0);
+        assert!(heldout_z(&obs(9, None), &base[..9], &right[..9]).is_none(), "3 blocks are too few");
+    }
+
+    #[test]
+    fn the_squared_error_is_taken_on_innovations_with_a_drift_model() {
+        let plain = obs(60, None);
+        let sim = vec![0.5; 60];
+        let e = sse(&plain, &sim, Subset::All);
+        assert!((e - plain.m.iter().map(|m| (m - 0.5).powi(2)).sum::<f64>()).abs() < 1e-12);
+        let drift = obs(60, Some(DriftNoise { white_j: 0.1, drift_j: 1.0, tau_s: 300.0, window_s: 10.0 }));
+        let e2 = sse(&drift, &sim, Subset::All);
+        assert!(e2.is_finite() && (e2 - e).abs() > 1e-6, "{e2} vs {e}");
+        // A fold left out is not counted.
+        assert!(sse(&drift, &sim, Subset::AllBut(0)) < e2);
+    }
 }

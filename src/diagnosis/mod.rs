@@ -25,6 +25,7 @@
 pub mod check;
 pub mod effects;
 pub mod fit;
+pub mod noise;
 pub mod table;
 pub mod trip;
 
@@ -96,6 +97,9 @@ pub struct EffectReport {
     pub cv_rmse_kj: f64,
     /// CV error × (1 + 0.1 × parameters), relative to the model as is (1 = no better).
     pub score_rel: f64,
+    /// Significance of the held-out improvement over the model as is: mean
+    /// gain per block of a fold / its standard error (`fit::heldout_z`).
+    pub heldout_z: Option<f64>,
     pub at_bound: bool,
 }
 
@@ -149,6 +153,9 @@ pub struct Calibration {
     /// How much the discrepancy term lowered the calibration trip's held-out
     /// squared error, % (None if it was not kept).
     pub discrepancy_gain_pct: Option<f64>,
+    /// The drift of the calibrated model's window errors (the elevation's),
+    /// which later fits are whitened for; None if negligible.
+    pub drift: Option<noise::DriftNoise>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -218,6 +225,9 @@ impl Observer for WithFixed<'_> {
         all.extend_from_slice(post);
         self.inner.simulate(v, &all)
     }
+    fn noise(&self) -> Option<&noise::DriftNoise> {
+        self.inner.noise()
+    }
 }
 
 /// A vehicle with effects: in-model ones applied, post ones carried.
@@ -235,11 +245,14 @@ pub struct Adjusted {
     /// term linear in its own trace (`trip::Discrepancy`), if it predicted
     /// held-out windows of that trip better.
     pub discrepancy: Option<Discrepancy>,
+    /// The elevation drift of the calibration trip's windows, which every
+    /// later fit's squared error is whitened for (`noise::DriftNoise`).
+    pub drift: Option<noise::DriftNoise>,
 }
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();
@@ -287,6 +300,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
         .into_iter()
         .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
         .filter(|e| calibrating || (!e.is_calibration_only() && !adj.fixed.contains(e)))
+        .filter(|e| !calibrating || !e.is_road_load())
         .map(|e| fit::fit_single(obs, v, e, e.bounds(v, fuel_kj), e.neutral(v)))
         .collect();
     let lambda = if calibrating { CALIBRATION_LAMBDA } else { fit::LAMBDA_PER_PARAM };
@@ -365,6 +379,7 @@ pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> 
                 fit_improvement_pct: 100.0 * (1.0 - c.cv_sse / sel.baseline.cv_sse.max(1e-300)),
                 cv_rmse_kj: (c.cv_sse / n).sqrt() / 1000.0,
                 score_rel: c.score / sel.baseline.score.max(1e-300),
+                heldout_z: fit::heldout_z(obs, &sel.baseline.full_sim, &c.heldout_sim),
                 at_bound: c.any_at_bound(),
                 params,
             }
@@ -499,7 +514,7 @@ pub const DISCREPANCY_MIN_GAIN: f64 = 0.0;
 fn fit_discrepancy(data: &TripData, adj: &Adjusted) -> Option<(Discrepancy, Vec<f64>, f64)> {
     let (trace, e) = data.step_energies(&adj.vehicle, &adj.post);
     let sim = data.windows_from_steps(&trace, &e);
-    let feats: Vec<[f64; trip::DISCREPANCY_FEATURES]> = trace.iter().map(|s| trip::step_features(&adj.vehicle, s)).collect();
+    let feats = trip::trace_features(&adj.vehicle, &trace, data.channel);
     let cols: Vec<Vec<f64>> = (0..trip::DISCREPANCY_FEATURES)
         .map(|j| {
             let ej: Vec<f64> = feats.iter().zip(&trace).map(|(f, s)| f[j] * s.dt_s).collect();
@@ -507,25 +522,37 @@ fn fit_discrepancy(data: &TripData, adj: &Adjusted) -> Option<(Discrepancy, Vec<
         })
         .collect();
     let n = sim.len();
-    let x: Vec<Vec<f64>> = (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect();
     let r: Vec<f64> = data.measured_j.iter().zip(&sim).map(|(m, s)| m - s).collect();
     let (w, fold) = (&data.weight, &data.fold);
-    let predict = |beta: &[f64], i: usize| x[i].iter().zip(beta).map(|(a, b)| a * b).sum::<f64>();
-    let mut heldout = sim.clone();
-    for k in 0..data.n_folds() {
-        let beta = fit::ridge_ls(&x, &r, w, &|i| fold[i] != k, DISCREPANCY_RIDGE);
-        for i in (0..n).filter(|&i| fold[i] == k) {
-            heldout[i] = sim[i] + predict(&beta, i);
+    let sse = |s: &[f64]| (0..n).map(|i| w[i] * (data.measured_j[i] - s[i]).powi(2)).sum::<f64>();
+    let e_without = sse(&sim);
+    // Each group of terms is used only if it predicts held-out windows of
+    // the calibration trip better (the transient terms help the Camry's
+    // fuel a lot and the i3's battery energy little).
+    let mut best: Option<(Vec<usize>, Vec<f64>, f64)> = None;
+    for groups in trip::DISCREPANCY_GROUPS {
+        let used: Vec<usize> = groups.iter().flat_map(|g| g.iter().copied()).collect();
+        let x: Vec<Vec<f64>> = (0..n).map(|i| used.iter().map(|&j| cols[j][i]).collect()).collect();
+        let predict = |beta: &[f64], i: usize| x[i].iter().zip(beta).map(|(a, b)| a * b).sum::<f64>();
+        let mut heldout = sim.clone();
+        for k in 0..data.n_folds() {
+            let beta = fit::ridge_ls(&x, &r, w, &|i| fold[i] != k, DISCREPANCY_RIDGE);
+            for i in (0..n).filter(|&i| fold[i] == k) {
+                heldout[i] = sim[i] + predict(&beta, i);
+            }
+        }
+        let e_with = sse(&heldout);
+        if e_with < (1.0 - DISCREPANCY_MIN_GAIN) * e_without && best.as_ref().map_or(true, |b| e_with < b.2) {
+            best = Some((used, heldout, e_with));
         }
     }
-    let sse = |s: &[f64]| (0..n).map(|i| w[i] * (data.measured_j[i] - s[i]).powi(2)).sum::<f64>();
-    let (e_with, e_without) = (sse(&heldout), sse(&sim));
-    if !(e_with < (1.0 - DISCREPANCY_MIN_GAIN) * e_without) {
-        return None;
-    }
+    let (used, heldout, e_with) = best?;
+    let x: Vec<Vec<f64>> = (0..n).map(|i| used.iter().map(|&j| cols[j][i]).collect()).collect();
     let beta = fit::ridge_ls(&x, &r, w, &|_| true, DISCREPANCY_RIDGE);
     let mut b = [0.0; trip::DISCREPANCY_FEATURES];
-    b.copy_from_slice(&beta);
+    for (&j, v) in used.iter().zip(beta) {
+        b[j] = v;
+    }
     Some((Discrepancy { beta: b }, heldout, 100.0 * (1.0 - e_with / e_without.max(1e-300))))
 }
 
@@ -596,7 +623,11 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     if adj.discrepancy.is_some() {
         gap_after = gap_pct(m_sum, sim.iter().sum());
     }
-    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct, discrepancy_gain_pct };
+    // The correlated part of what is left (the elevation's drift), from the
+    // same held-out residual.
+    let resid: Vec<f64> = data.measured_j.iter().zip(&sim).map(|(m, s)| m - s).collect();
+    adj.drift = noise::DriftNoise::estimate(&resid, trip::WINDOW_S);
+    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct, discrepancy_gain_pct, drift: adj.drift };
     Ok((adj, cal))
 }
 
@@ -605,6 +636,7 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
 pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
     let mut data = TripData::new(trip, &adj.vehicle)?;
     data.discrepancy = adj.discrepancy.clone();
+    data.drift = adj.drift;
     let fuel = fuel_kj(&data, adj);
     let sel = select(&data, adj, fuel);
     let reports = effect_reports(&sel, &data);
@@ -636,6 +668,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         Some(other) => {
             let mut d2 = TripData::new(other, &adj.vehicle)?;
             d2.discrepancy = adj.discrepancy.clone();
+            d2.drift = adj.drift;
             let wrapped = WithFixed { inner: &d2, post: adj.post.clone() };
             let m2: f64 = d2.measured_j.iter().sum();
             let s_before: f64 = fit::evaluate(&wrapped, &adj.vehicle, &[]).iter().sum();

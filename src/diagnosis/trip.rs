@@ -42,39 +42,83 @@ pub const STANDSTILL_MPS: f64 = 0.1;
 
 /// Quantities of the model's own 1 Hz trace a calibration's discrepancy
 /// term is linear in (see [`Discrepancy`]).
-pub const DISCREPANCY_FEATURES: usize = 7;
+pub const DISCREPANCY_FEATURES: usize = 13;
+/// The discrepancy's groups of terms (indices into the features): steady
+/// (speed and flat-road power), delay (changes per second), transient
+/// (inertial power, braking); the combinations a calibration chooses from.
+const STEADY: &[usize] = &[0, 1, 2, 3, 4, 5, 6];
+const DELAY: &[usize] = &[7, 8, 9];
+const TRANSIENT: &[usize] = &[10, 11, 12];
+pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &[STEADY, TRANSIENT], &[STEADY, DELAY, TRANSIENT]];
 
 /// What a calibrated model still misses on its calibration trip, as a power
-/// linear in a few quantities of the model's own trace: a constant, v, v²,
-/// v³ (speed-dependent losses the motor/engine coefficients and the
-/// coast-down split do not follow), the positive and negative power to move
-/// the car on the flat, and the square of the positive one (load-dependent
-/// losses). The flat-road power leaves the grade out on purpose: a
-/// calibration drive is flat, and the grade there is only elevation noise,
-/// which a grade-dependent term would learn to cancel (and then cancel real
-/// hills). Fitted once, on the calibration trip, and added to the model for
-/// every candidate of every later diagnosis: a property of the car and the
-/// model, not of a trip.
+/// linear in quantities of the model's own trace:
+/// - a constant, v, v², v³: speed-dependent losses the motor/engine
+///   coefficients and the coast-down split do not follow;
+/// - the positive and negative power to move the car on the flat, and the
+///   square of the positive one: load-dependent losses;
+/// - the change per second of the model's channel power and of its positive
+///   flat-road power, and of its acceleration: a real powertrain follows a
+///   change of demand with a delay (driver, engine and converter inertia,
+///   the sensor's own lag), which the backward model's 1 Hz steps do not
+///   have; summed over a window it is the delay × the change of power
+///   across it (the largest part of the Camry's window-to-window mismatch);
+/// - the inertial power a⁺·v and a⁻·v (per kg) and a braking indicator:
+///   what the powertrain does in transients and in overrun that the
+///   steady-state maps miss (overrun fuel, converter slip).
+///
+/// The flat-road power leaves the grade out on purpose: a calibration drive
+/// is flat, and the grade there is only elevation noise, which a
+/// grade-dependent term would learn to cancel (and then cancel real hills).
+/// Fitted once, on the calibration trip, and added to the model for every
+/// candidate of every later diagnosis: a property of the car and the model,
+/// not of a trip. The terms that depend on the model's power follow every
+/// candidate (a candidate changes the trace they are computed from); the
+/// kinematic ones (speed, acceleration) are the same for all.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Discrepancy {
     /// Coefficient of each feature (power per unit of the feature).
     pub beta: [f64; DISCREPANCY_FEATURES],
 }
 
-/// The discrepancy features of one step (powers or per-second quantities;
-/// multiply by dt for energies).
-pub fn step_features(v: &Vehicle, s: &Step) -> [f64; DISCREPANCY_FEATURES] {
-    let u = 0.5 * (s.speed_start_mps + s.speed_end_mps);
-    let g = s.grade_pct / 100.0;
-    let grade_w = v.glider.mass_kg * 9.80665 * g / (1.0 + g * g).sqrt() * u;
-    let p = s.tractive_w - grade_w;
-    let pos = p.max(0.0);
-    [1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4]
+fn channel_w(s: &Step, channel: Channel) -> f64 {
+    match channel {
+        Channel::Battery => s.battery_terminal_w,
+        Channel::Fuel => s.fuel_w,
+        Channel::FuelAndBattery => s.fuel_w + s.battery_terminal_w,
+    }
+}
+
+/// The discrepancy features of every step of a trace (powers or
+/// per-second quantities; multiply by dt for energies).
+pub fn trace_features(v: &Vehicle, trace: &[Step], channel: Channel) -> Vec<[f64; DISCREPANCY_FEATURES]> {
+    let flat_pos = |s: &Step| {
+        let u = 0.5 * (s.speed_start_mps + s.speed_end_mps);
+        let g = s.grade_pct / 100.0;
+        let grade_w = v.glider.mass_kg * 9.80665 * g / (1.0 + g * g).sqrt() * u;
+        (u, s.tractive_w - grade_w)
+    };
+    let mut out = Vec::with_capacity(trace.len());
+    for (k, s) in trace.iter().enumerate() {
+        let prev = if k > 0 { &trace[k - 1] } else { s };
+        let (u, p) = flat_pos(s);
+        let (_, p_prev) = flat_pos(prev);
+        let pos = p.max(0.0);
+        let dt = s.dt_s.max(1e-9);
+        let d_channel = (channel_w(s, channel) - channel_w(prev, channel)) / dt;
+        let d_pos = (pos - p_prev.max(0.0)) / dt;
+        let d_accel = (s.accel_mps2 - prev.accel_mps2) / dt;
+        let a = s.accel_mps2;
+        let braking = if s.case == Case::Brake { 1.0 } else { 0.0 };
+        out.push([1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4, d_channel, d_pos, d_accel, a.max(0.0) * u, a.min(0.0) * u, braking]);
+    }
+    out
 }
 
 impl Discrepancy {
-    pub fn power_w(&self, v: &Vehicle, s: &Step) -> f64 {
-        step_features(v, s).iter().zip(&self.beta).map(|(f, b)| f * b).sum()
+    /// The term's energy per step of a trace, J.
+    pub fn energies_j(&self, v: &Vehicle, trace: &[Step], channel: Channel) -> Vec<f64> {
+        trace_features(v, trace, channel).iter().zip(trace).map(|(f, s)| f.iter().zip(&self.beta).map(|(x, b)| x * b).sum::<f64>() * s.dt_s).collect()
     }
 }
 
@@ -119,6 +163,8 @@ pub struct TripData {
     pub mean_ambient_c: Option<f64>,
     /// A calibration's discrepancy term, added to the model's energy.
     pub discrepancy: Option<Discrepancy>,
+    /// A calibration's elevation-drift noise model, which the fits whiten for.
+    pub drift: Option<super::noise::DriftNoise>,
 }
 
 /// A fuel channel as chemical power, W, with the vehicle's fuel (Table 3-11:
@@ -273,7 +319,7 @@ impl TripData {
         let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
         let weight = measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect();
         let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64);
-        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c, discrepancy: None })
+        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c, discrepancy: None, drift: None })
     }
 
     /// Simulates with the trace; the model's energy of the compared channel
@@ -297,8 +343,8 @@ impl TripData {
             });
         }
         if let Some(d) = &self.discrepancy {
-            for (ek, st) in e.iter_mut().zip(&trace) {
-                *ek += d.power_w(v, st) * st.dt_s;
+            for (ek, dk) in e.iter_mut().zip(d.energies_j(v, &trace, self.channel)) {
+                *ek += dk;
             }
         }
         if self.channel != Channel::Battery {
@@ -366,5 +412,8 @@ impl Observer for TripData {
     fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
         let (trace, e) = self.step_energies(v, post);
         self.windows_from_steps(&trace, &e)
+    }
+    fn noise(&self) -> Option<&super::noise::DriftNoise> {
+        self.drift.as_ref()
     }
 }

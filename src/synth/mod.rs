@@ -20,7 +20,7 @@ mod car;
 mod drive;
 mod engine;
 mod motor;
-mod rng;
+pub(crate) mod rng;
 mod sensors;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,51 @@
+//! How much of the synthetic check's misses the logged elevation causes: the
+//! check's i3 (or another preset's) trips at noise level 1 on the
+//! development seeds (offset 50000), diagnosed once as logged and once with
+//! the elevation column replaced by the synthetic car's true elevation (all
+//! other sensor noise kept).
+//!
+//! `cargo run --release --example diagnosis_true_elevation -- i3-2014 [true]`
+use ecoroute::diagnosis::{calibrate, check, diagnose};
+use ecoroute::io::measured;
+use ecoroute::synth::{self, Injection, Noise, SynthCar};
+use ecoroute::vehicle::Vehicle;
+
+fn fix_elev(csv: &str, truth: &synth::Truth) -> String {
+    let mut out = String::new();
+    for (i, line) in csv.lines().enumerate() {
+        if i == 0 { out.push_str(line); out.push('\n'); continue; }
+        let mut f: Vec<String> = line.split(',').map(|s| s.to_string()).collect();
+        let t: f64 = f[0].parse().unwrap();
+        let k = ((t * 10.0).round() as usize).min(truth.samples.len() - 1);
+        f[2] = format!("{:.3}", truth.samples[k].z_m);
+        out.push_str(&f.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn main() {
+    let id = std::env::args().nth(1).unwrap_or("i3-2014".into());
+    let fix = std::env::args().nth(2).is_some_and(|a| a == "true");
+    let spec = ecoroute::presets::preset(&id).unwrap();
+    let v = Vehicle::from_spec(&spec).unwrap();
+    let car = SynthCar::from_spec(&spec).unwrap();
+    let noise = Noise { level: 1.0 };
+    let bev = v.engine.is_none();
+    let ct = check::calibration_target();
+    let mut cal = synth::generate(&car, &ct, Injection::None, noise, 51000);
+    if fix { cal.csv = fix_elev(&cal.csv, &synth::simulate_truth(&car, &ct, Injection::None, 51000).unwrap()); }
+    let (adj, _) = calibrate(&v, &measured::parse("cal", &cal.csv).unwrap()).unwrap();
+    let (mut ok, mut n) = (0, 0);
+    let mut seed = 50001;
+    for target in check::targets(false) {
+        for inj in check::injections(bev, false) {
+            seed += 1;
+            let mut st = synth::generate(&car, &target, inj, noise, seed);
+            if fix { st.csv = fix_elev(&st.csv, &synth::simulate_truth(&car, &target, inj, seed).unwrap()); }
+            let d = diagnose(&adj, &measured::parse("t", &st.csv).unwrap(), None).unwrap();
+            if inj != Injection::None { n += 1; if d.verdict == inj.name() { ok += 1; } }
+        }
+    }
+    println!("{id} fix_elev={fix}: {ok}/{n}");
+}
