@@ -682,7 +682,10 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         notes.push(format!("vehicle calibrated first with {}", adj.applied.iter().map(|(e, x)| format!("{} = {x:.3}", e.name())).collect::<Vec<_>>().join(", ")));
     }
     if adj.discrepancy.is_some() {
-        notes.push("the calibration's discrepancy term (what the calibrated model still missed on its trip, linear in speed and flat-road power) is added to the model".into());
+        notes.push("the calibration's discrepancy term (what the calibrated model still missed on its trip, linear in speed, flat-road power and, where they helped, its changes and transients) is added to the model".into());
+    }
+    if let Some(n) = &adj.drift {
+        notes.push(format!("fits are whitened for the calibration's drifting window error ({:.1} kJ, correlation time {:.0} s; e.g. the elevation's)", n.drift_j / 1000.0, n.tau_s));
     }
     Ok(Diagnosis {
         trip: data.name.clone(),
