@@ -141,6 +141,12 @@ fn diagnosis(c: &mut Criterion) {
     g.bench_function("parse_10hz_trip", |b| b.iter(|| ecoroute::io::measured::parse("udds.csv", black_box(&t.csv)).unwrap()));
     g.bench_function("prepare_trip", |b| b.iter(|| TripData::new(black_box(&trip), &v).unwrap()));
     g.bench_function("diagnose_udds_trip", |b| b.iter(|| diagnose(&Adjusted::new(&v), black_box(&trip), None).unwrap()));
+    // The same with the vehicle calibrated as the withheld-effect check does
+    // (its discrepancy term and drift whitening on every model run).
+    let car = SynthCar::from_spec(&spec).unwrap();
+    let cal = synth::generate(&car, &ecoroute::diagnosis::check::calibration_target(), Injection::None, Noise { level: 1.0 }, 1000);
+    let (adj, _) = ecoroute::diagnosis::calibrate(&v, &ecoroute::io::measured::parse("cal.csv", &cal.csv).unwrap()).unwrap();
+    g.bench_function("diagnose_udds_trip_calibrated", |b| b.iter(|| diagnose(&adj, black_box(&trip), None).unwrap()));
     g.finish();
 }
 
