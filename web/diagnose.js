@@ -381,11 +381,12 @@ export class DiagnosisView {
         el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: 'verdict' }) : null),
         el('td', { class: 'mag', dataset: { label: 'Magnitude' } }, names.map((p) => el('div', { class: 'param' }, names.length > 1 ? el('span', { class: 'muted', text: `${p.name}: ` }) : null, el('span', { text: paramText(p) })))),
         el('td', { dataset: { label: 'Lowers the held-out error by' }, text: `${fix(e.fit_improvement_pct, 0)} %` }),
+        el('td', { dataset: { label: 'Consistency (z)' }, title: 'Held-out gain per 60 s block ÷ its standard error: how consistently it predicts unseen stretches better (about 0 = no better than chance)', text: e.heldout_z == null ? '–' : fix(e.heldout_z, 1) }),
         el('td', { dataset: { label: 'Gap after (held-out)' }, text: pct(e.heldout_gap_after_pct) }),
         el('td', { class: bound.length || e.at_bound ? 'at-bound' : 'no-bound', text: bound.length || e.at_bound ? `at bound${bound.length && names.length > 1 ? ` (${bound.join(', ')})` : ''}` : '' }));
     }));
     return el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table candidates', dataset: { testid: 'candidates' } },
-      el('thead', {}, el('tr', {}, ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Gap after (held-out)', 'At bound'].map((c) => el('th', { scope: 'col', text: c })))),
+      el('thead', {}, el('tr', {}, ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after (held-out)', 'At bound'].map((c) => el('th', { scope: 'col', text: c })))),
       body));
   }
 

@@ -455,6 +455,10 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   assert.ok(groups.length >= 5, `${groups.length} where rows`);
   for (const g of ['regime', 'speed', 'distance']) assert.ok(groups.includes(g), `group ${g}`);
   assert.ok(await page.locator('[data-testid=candidates] tbody tr').count() >= 2);
+  // the chosen candidate's held-out consistency is a number, and a clear one
+  const z = number(await page.textContent('[data-testid=candidates] tr.chosen td[data-label="Consistency (z)"]'));
+  t.diagnostic(`verdict's consistency z = ${z}`);
+  assert.ok(Number.isFinite(z) && z > 2, `z ${z}`);
   assert.equal(await page.locator('[data-testid=diagnosis] svg.chart').count(), 2, 'the cumulative energy and the per-window gap');
   // the route comparison is untouched
   await page.click('[data-testid=tab-compare]');
