@@ -404,11 +404,12 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
 
 fn print_verdict(verdict: &str, reason: &str, effects: &[diagnosis::EffectReport]) {
     say!("\n  candidates (best first):");
-    say!("   {:<38} {:>12} {:>20} {:>10} {:>12}", "effect", "magnitude", "unit", "held-out", "gap after %");
+    say!("   {:<38} {:>12} {:>20} {:>10} {:>12} {:>8}", "effect", "magnitude", "unit", "held-out", "gap after %", "z");
     for e in effects.iter().take(8) {
         let mag: Vec<String> = e.params.iter().map(|p| format!("{:.3}±{:.3}", p.magnitude, p.uncertainty)).collect();
         let flag = if e.at_bound { " (at bound)" } else { "" };
-        say!("   {:<38} {:>12} {:>20} {:>9.0}% {:>+12.1}", format!("{}{flag}", e.name), mag.join(" "), e.unit, e.fit_improvement_pct, e.heldout_gap_after_pct);
+        let z = e.heldout_z.map_or("–".to_string(), |z| format!("{z:.1}"));
+        say!("   {:<38} {:>12} {:>20} {:>9.0}% {:>+12.1} {z:>8}", format!("{}{flag}", e.name), mag.join(" "), e.unit, e.fit_improvement_pct, e.heldout_gap_after_pct);
     }
     say!("\n  verdict: {verdict}: {reason}");
 }

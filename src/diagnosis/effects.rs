@@ -169,7 +169,7 @@ impl EffectKind {
     /// weight), so a calibration does not fit them — what differs on a trip
     /// (payload, wind, tyres) is what a diagnosis looks for, and a
     /// calibration that fitted them absorbed the powertrain's mismatch into
-    /// the road load (the synthetic Camry's C_D·A came out × 0.64, which
+    /// the road load (the synthetic Camry's C_D·A came out × 0.68, with +151 kg, which
     /// then made every headwind look 1.6× weaker).
     pub fn is_road_load(self) -> bool {
         matches!(self, EffectKind::Mass | EffectKind::AeroDrag | EffectKind::Headwind | EffectKind::RollingResistance)

@@ -82,7 +82,11 @@ fn errors(obs: &dyn Observer, sim: &[f64], s: Subset) -> Vec<f64> {
 }
 
 fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
-    errors(obs, sim, s).iter().sum()
+    if obs.noise().is_some() {
+        return errors(obs, sim, s).iter().sum();
+    }
+    let (m, f, w) = (obs.measured(), obs.fold(), obs.weight());
+    (0..m.len()).filter(|&i| s != Subset::AllBut(f[i])).map(|i| w[i] * (m[i] - sim[i]).powi(2)).sum()
 }
 
 /// How sure it is that `better` predicts held-out observations better than

@@ -154,7 +154,8 @@ pub struct Calibration {
     /// squared error, % (None if it was not kept).
     pub discrepancy_gain_pct: Option<f64>,
     /// The drift of the calibrated model's window errors (the elevation's),
-    /// which later fits are whitened for; None if negligible.
+    /// which later fits are whitened for; None when the trip has too few
+    /// windows to estimate it.
     pub drift: Option<noise::DriftNoise>,
 }
 

@@ -159,10 +159,10 @@ mod tests {
 
     #[test]
     fn estimates_a_drift_it_was_given_and_leaves_independent_noise_alone() {
-        // As on the synthetic i3's calibration drive: an elevation drift of
-        // 1.5 m (≈ 19 kJ for 1.3 t) over 5 minutes, 1 kJ of other noise,
-        // 270 windows.
-        // A long log (3,000 windows) identifies it.
+        // The synthetic i3's sizes: an elevation drift of 1.5 m (≈ 19 kJ
+        // for 1.3 t) with a 5-minute correlation time and 1 kJ of other
+        // noise, over a long log (3,000 windows; the 270 of a calibration
+        // drive identify it only weakly, see `estimate`).
         let r = series(1000.0, 19_000.0, 300.0, 3000, 3);
         let n = DriftNoise::estimate(&r, 10.0).expect("a drift");
         assert!((500.0..2000.0).contains(&n.white_j), "{n:?}");

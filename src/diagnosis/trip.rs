@@ -62,7 +62,8 @@ pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &
 ///   change of demand with a delay (driver, engine and converter inertia,
 ///   the sensor's own lag), which the backward model's 1 Hz steps do not
 ///   have; summed over a window it is the delay × the change of power
-///   across it (the largest part of the Camry's window-to-window mismatch);
+///   across it (on the synthetic Camry's calibration drive the channel
+///   power's change alone takes the held-out window error from 29 to 25 kJ);
 /// - the inertial power a⁺·v and a⁻·v (per kg) and a braking indicator:
 ///   what the powertrain does in transients and in overrun that the
 ///   steady-state maps miss (overrun fuel, converter slip).
@@ -99,15 +100,19 @@ pub fn trace_features(v: &Vehicle, trace: &[Step], channel: Channel) -> Vec<[f64
         (u, s.tractive_w - grade_w)
     };
     let mut out = Vec::with_capacity(trace.len());
-    for (k, s) in trace.iter().enumerate() {
-        let prev = if k > 0 { &trace[k - 1] } else { s };
+    // The previous step's positive flat-road power, channel power and
+    // acceleration (the first step's own for the first).
+    let mut prev: Option<(f64, f64, f64)> = None;
+    for s in trace {
         let (u, p) = flat_pos(s);
-        let (_, p_prev) = flat_pos(prev);
         let pos = p.max(0.0);
+        let chan = channel_w(s, channel);
+        let (pos_prev, chan_prev, accel_prev) = prev.unwrap_or((pos, chan, s.accel_mps2));
+        prev = Some((pos, chan, s.accel_mps2));
         let dt = s.dt_s.max(1e-9);
-        let d_channel = (channel_w(s, channel) - channel_w(prev, channel)) / dt;
-        let d_pos = (pos - p_prev.max(0.0)) / dt;
-        let d_accel = (s.accel_mps2 - prev.accel_mps2) / dt;
+        let d_channel = (chan - chan_prev) / dt;
+        let d_pos = (pos - pos_prev) / dt;
+        let d_accel = (s.accel_mps2 - accel_prev) / dt;
         let a = s.accel_mps2;
         let braking = if s.case == Case::Brake { 1.0 } else { 0.0 };
         out.push([1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4, d_channel, d_pos, d_accel, a.max(0.0) * u, a.min(0.0) * u, braking]);
