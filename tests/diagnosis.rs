@@ -240,3 +240,55 @@ fn every_preset_round_trips_through_its_json() {
         assert_eq!(back, spec, "{}", spec.id);
     }
 }
+
+/// Adds independent noise of standard deviation `sigma_kw` to every sample
+/// of the power column (the last) of a trip CSV (a fixed LCG: repeatable).
+fn with_power_noise(csv: &str, sigma_kw: f64) -> String {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let mut out = String::new();
+    for (i, line) in csv.lines().enumerate() {
+        if i == 0 {
+            out += line;
+        } else {
+            let (head, p) = line.rsplit_once(',').unwrap();
+            // Box–Muller.
+            let z = (-2.0 * uniform().ln()).sqrt() * (2.0 * std::f64::consts::PI * uniform()).cos();
+            out += &format!("{head},{:.6}", p.parse::<f64>().unwrap() + sigma_kw * z);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// At one steady speed extra rolling resistance, a headwind and more aero
+/// drag are all just a constant extra force: a trip of nothing but cruise
+/// cannot tell them apart, and the diagnosis must say so (name the others
+/// as ties) rather than present its pick as certain.
+#[test]
+fn effects_a_steady_cruise_cannot_separate_are_reported_as_ties() {
+    let v = vehicle("i3-2014");
+    // 20 s to 20 m/s, 20 minutes at 20 m/s, 20 s to a stop.
+    let mut t = Vec::new();
+    let mut s = Vec::new();
+    for i in 0..=1240 {
+        let ti = i as f64;
+        t.push(ti);
+        s.push(if ti <= 20.0 { ti } else if ti <= 1220.0 { 20.0 } else { (1240.0 - ti).max(0.0) });
+    }
+    let route = Route::from_cycle("steady cruise", &t, &s, None).unwrap();
+    let csv = with_power_noise(&model_trip_csv(&v, &route, &[(EffectKind::RollingResistance, 1.3)]), 3.0);
+    let trip = measured::parse("steady-cruise.csv", &csv).unwrap();
+    let d = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
+    let named: Vec<&str> = std::iter::once(d.verdict.as_str()).chain(d.verdict_ties.iter().map(|s| s.as_str())).collect();
+    assert!(named.contains(&"rolling_resistance") && named.contains(&"headwind"), "verdict {} with ties {:?} ({})", d.verdict, d.verdict_ties, d.verdict_reason);
+    assert!(d.verdict_reason.contains("hard to tell apart"), "{}", d.verdict_reason);
+    // On UDDS (speeds from 0 to 25 m/s) the same tyres are told apart.
+    let csv = with_power_noise(&model_trip_csv(&v, &cycle("udds"), &[(EffectKind::RollingResistance, 1.3)]), 3.0);
+    let d = diagnose(&Adjusted::new(&v), &measured::parse("udds.csv", &csv).unwrap(), None).unwrap();
+    assert_eq!(d.verdict, "rolling_resistance", "{}", d.verdict_reason);
+    assert!(!d.verdict_ties.contains(&"headwind".to_string()), "UDDS ties {:?}", d.verdict_ties);
+}

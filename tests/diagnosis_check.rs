@@ -30,11 +30,12 @@ fn withheld_effect_check_quick_set() {
     }
 }
 
-/// Known miss (docs/diagnosis.md): 57 % on the full set (70 % on this quick
-/// subset); the i3 is at 80 %, its tyres and headwind traded with aero drag
-/// and each other under the elevation noise; the Camry at 33 % because the
-/// thesis' engine model follows the synthetic engine's fuel too loosely
-/// within seconds for effects of a few per cent of the fuel to show.
+/// Known miss (docs/diagnosis.md): 61.7 % on the full set (70 % on this
+/// quick subset); the i3 is at 86 %, its tyres and headwind traded with each
+/// other on steady routes under the elevation noise; the Camry at 38 %
+/// (42 % even with perfect sensors) because the thesis' engine model follows
+/// the synthetic engine's fuel too loosely for effects of a few per cent of
+/// the fuel to show.
 #[test]
 #[ignore]
 fn withheld_effect_identification_meets_the_90_pct_target() {
@@ -71,10 +72,10 @@ fn real_i3_winter_heating_is_found_as_accessory_power() {
     }
 }
 
-/// Known miss (docs/diagnosis.md): the fitted accessory power is 30–90 %
-/// above the logged heating + A/C on the winter trips (which also draw
-/// ~0.25 kW more base load at standstill and run colder), and the A/C of
-/// TripA07 is not found.
+/// Known miss (docs/diagnosis.md): calibrated on A22, the fitted accessory
+/// power is 18–56 % above the logged heating + A/C on the winter trips
+/// (which also draw ~0.25 kW more base load at standstill and run colder),
+/// and the A/C of TripA07 is not found.
 #[test]
 #[ignore]
 fn real_i3_hvac_magnitude_within_25_pct_of_the_logged_power() {
@@ -88,9 +89,9 @@ fn real_i3_hvac_magnitude_within_25_pct_of_the_logged_power() {
     }
 }
 
-/// Known miss (docs/diagnosis.md): calibrated on A22, A16 and A26 stay
-/// within 5 % but A15 is 18 % below the model (it is below the model from
-/// every calibration trip).
+/// Known miss (docs/diagnosis.md): calibrated on A22, A26 stays within 5 %
+/// (−3.9 %) but A16 is 8.1 % above and A15 15.6 % below the model (A15 is
+/// below it from every calibration trip).
 #[test]
 #[ignore]
 fn real_i3_summer_calibration_transfers_within_5_pct() {

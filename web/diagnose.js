@@ -342,7 +342,7 @@ export class DiagnosisView {
         { name: 'measured − corrected model', color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
       ] })));
     add(box, el('h3', { text: 'Where the gap is' }), this.whereTable(d));
-    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects),
+    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
       el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds || 'several'} folds of the ${d.n_windows || w.end_time_s.length} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.` }));
     this.extras(box, d);
   }
@@ -370,7 +370,7 @@ export class DiagnosisView {
       body)));
   }
 
-  candidatesTable(effects, verdictEffects) {
+  candidatesTable(effects, verdictEffects, ties = []) {
     const chosen = [...verdictEffects].sort().join('+');
     const body = el('tbody', {}, effects.map((e, i) => {
       const names = e.params.length ? e.params : [{ name: e.name, magnitude: e.magnitude, uncertainty: e.uncertainty, unit: e.unit, at_bound: e.at_bound }];
@@ -378,7 +378,8 @@ export class DiagnosisView {
       const bound = names.filter((p) => p.at_bound).map((p) => p.name);
       return el('tr', { class: isChosen ? 'chosen' : null, dataset: { effect: e.name } },
         el('td', { class: 'idx', text: String(i + 1) }),
-        el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: 'verdict' }) : null),
+        el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: 'verdict' }) : null,
+          ties.includes(e.name) ? el('span', { class: 'badge tie', title: 'Scores within 5 % of the verdict: this trip cannot tell it apart from the verdict (e.g. rolling resistance and headwind at one steady speed)', text: 'tie', dataset: { testid: 'tie' } }) : null),
         el('td', { class: 'mag', dataset: { label: 'Magnitude' } }, names.map((p) => el('div', { class: 'param' }, names.length > 1 ? el('span', { class: 'muted', text: `${p.name}: ` }) : null, el('span', { text: paramText(p) })))),
         el('td', { dataset: { label: 'Lowers the held-out error by' }, text: `${fix(e.fit_improvement_pct, 0)} %` }),
         el('td', { dataset: { label: 'Consistency (z)' }, title: 'Held-out gain per 60 s block ÷ its standard error: how consistently it predicts unseen stretches better (about 0 = no better than chance)', text: e.heldout_z == null ? '–' : fix(e.heldout_z, 1) }),
@@ -433,7 +434,7 @@ export class DiagnosisView {
     add(box, el('h3', { text: 'Row by row' }), el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
       el('thead', {}, el('tr', {}, ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'].map((c) => el('th', { scope: 'col', text: c })))),
       body)));
-    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects),
+    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
       el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds} folds of the rows and scored on the rows left out.` }));
     if (d.calibration) this.extras(box, d); else this.notes(box, d.notes || []);
   }

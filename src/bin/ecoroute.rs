@@ -437,6 +437,8 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
     say!("\n{} trips at noise level {noise}\n", r.cases.len());
     say!("{}", r.confusion_markdown());
     say!("identified: {:.1} % of trips with an effect (target >= 90 %)", r.identification_pct);
+    say!("  of them larger than their noise band: {} trips, {:.1} % identified", r.above_band_n, r.above_band_identification_pct);
+    say!("  the effect is the verdict or a candidate it cannot be told apart from on the trip: {:.1} %", r.identified_or_tied_pct);
     say!("none: {:.1} % of trips without (target >= 90 %)", r.none_pct);
     say!("median magnitude error: {:.1} % (target <= 20 %)", r.median_magnitude_error_pct);
     say!("median held-out gap: {:.2} % before, {:.2} % after; median ratio after/before {:.2} (target <= 0.33)", r.median_gap_before_pct, r.median_gap_after_pct, r.median_gap_ratio);

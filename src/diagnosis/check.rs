@@ -50,6 +50,13 @@ pub struct CaseResult {
     pub best_candidate: Option<String>,
     pub best_z: Option<f64>,
     pub best_improvement_pct: Option<f64>,
+    /// Candidates the verdict could not be told apart from on this trip.
+    pub ties: Vec<String>,
+    /// The injected effect's true size: (energy with − without it, same
+    /// seed) / without, % — what the diagnosis would have to see.
+    pub effect_pct: Option<f64>,
+    /// The noise band the trip's gap was judged against, ±%.
+    pub band_pct: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -68,6 +75,15 @@ pub struct CheckReport {
     pub median_gap_ratio: f64,
     pub median_gap_before_pct: f64,
     pub median_gap_after_pct: f64,
+    /// Share of trips with an effect whose effect is the verdict or one of
+    /// the candidates the diagnosis says it cannot tell apart from it, %
+    /// (not the target: a measure of how many misses are such ties).
+    pub identified_or_tied_pct: f64,
+    /// Trips with an effect larger than their noise band, and the share of
+    /// them identified, % (the others are within what the calibrated model
+    /// can be expected to agree to, unless their signature is strong).
+    pub above_band_n: usize,
+    pub above_band_identification_pct: f64,
 }
 
 fn route(name: &str, text: &str) -> Route {
@@ -209,6 +225,9 @@ fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, seed: u64) 
         best_candidate: d.effects.first().map(|e| e.name.clone()),
         best_z: d.effects.first().and_then(|e| e.heldout_z),
         best_improvement_pct: d.effects.first().map(|e| e.fit_improvement_pct),
+        ties: d.verdict_ties.clone(),
+        effect_pct: st.truth_magnitude.map(|_| 100.0 * (st.energy_j - st.energy_without_j) / st.energy_without_j.abs().max(1e-9)),
+        band_pct: d.noise_band_pct,
     })
 }
 
@@ -220,7 +239,11 @@ fn summarise(noise_level: f64, calibrations: Vec<super::Calibration>, cases: Vec
     let with: Vec<&CaseResult> = cases.iter().filter(|c| c.injected != "none").collect();
     let without: Vec<&CaseResult> = cases.iter().filter(|c| c.injected == "none").collect();
     let pct = |n: usize, d: usize| if d > 0 { 100.0 * n as f64 / d as f64 } else { f64::NAN };
+    let above: Vec<&&CaseResult> = with.iter().filter(|c| c.effect_pct.is_some_and(|e| e.abs() > c.band_pct)).collect();
     CheckReport {
+        identified_or_tied_pct: pct(with.iter().filter(|c| c.identified == c.injected || c.ties.contains(&c.injected)).count(), with.len()),
+        above_band_n: above.len(),
+        above_band_identification_pct: pct(above.iter().filter(|c| c.identified == c.injected).count(), above.len()),
         noise_level,
         identification_pct: pct(with.iter().filter(|c| c.identified == c.injected).count(), with.len()),
         none_pct: pct(without.iter().filter(|c| c.identified == "none").count(), without.len()),

@@ -178,6 +178,12 @@ pub struct Diagnosis {
     /// The effects of the chosen model (one, or two for a pair).
     pub verdict_effects: Vec<String>,
     pub verdict_reason: String,
+    /// Single candidates that score within [`RUNNER_UP_MARGIN`] of the
+    /// verdict's model: this trip cannot tell them apart from it (e.g.
+    /// rolling resistance and headwind at one steady speed).
+    pub verdict_ties: Vec<String>,
+    /// The noise band the gap was judged against, ±%.
+    pub noise_band_pct: f64,
     #[serde(rename = "where")]
     pub where_: Vec<Share>,
     /// Candidates, best first.
@@ -200,6 +206,10 @@ pub struct Selection {
     pub verdict: String,
     pub reason: String,
     pub gap_before_pct: f64,
+    /// Single candidates scoring within [`RUNNER_UP_MARGIN`] of the chosen model.
+    pub ties: Vec<EffectKind>,
+    /// The trip's noise band, ±%.
+    pub band_pct: f64,
 }
 
 /// Observer with fixed effects added first (a calibration).
@@ -326,6 +336,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let band = trip_band_pct(adj.noise_gap_pct, obs.measured().len());
     let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
     let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
+    let mut ties = Vec::new();
     let (chosen, verdict, reason) = match best {
         Some(c) => {
             let after = gap_pct(m_sum, c.heldout_sim.iter().sum());
@@ -341,12 +352,13 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
                 // Near-collinear candidates (rolling resistance, headwind,
                 // aero drag, driveline loss on steady driving) can score
                 // alike: they are named as runners-up, not hidden.
-                let close: Vec<&str> = ranked
+                ties = ranked
                     .iter()
                     .filter(|r| r.params.len() == 1 && !r.any_at_bound() && r.score <= (1.0 + RUNNER_UP_MARGIN) * c.score)
-                    .map(|r| r.params[0].effect.name())
-                    .filter(|n| !c.params.iter().any(|p| p.effect.name() == *n))
+                    .map(|r| r.params[0].effect)
+                    .filter(|e| !c.params.iter().any(|p| p.effect == *e))
                     .collect();
+                let close: Vec<&str> = ties.iter().map(|e| e.name()).collect();
                 let tie = if close.is_empty() { String::new() } else { format!("; {} score{} within {:.0} % of it (hard to tell apart on this trip)", close.join(", "), if close.len() == 1 { "s" } else { "" }, 100.0 * RUNNER_UP_MARGIN) };
                 (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
             }
@@ -354,7 +366,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
         None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
         None => (None, "unexplained".to_string(), format!("the gap is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
     };
-    Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct }
+    Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
 }
 
 pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> {
@@ -702,6 +714,8 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         verdict: sel.verdict.clone(),
         verdict_effects: chosen.iter().map(|(e, _)| e.name().to_string()).collect(),
         verdict_reason: sel.reason.clone(),
+        verdict_ties: sel.ties.iter().map(|e| e.name().to_string()).collect(),
+        noise_band_pct: sel.band_pct,
         where_,
         effects: reports,
         windows,

@@ -175,6 +175,8 @@ pub struct TableDiagnosis {
     pub verdict: String,
     pub verdict_effects: Vec<String>,
     pub verdict_reason: String,
+    /// Single candidates the rows cannot tell apart from the verdict.
+    pub verdict_ties: Vec<String>,
     pub rows: Vec<RowReport>,
     pub effects: Vec<EffectReport>,
     pub n_folds: usize,
@@ -220,6 +222,7 @@ pub fn diagnose_table(file: &str, adj: &Adjusted, data: &TableData) -> TableDiag
         verdict: sel.verdict.clone(),
         verdict_effects: super::chosen_effects(&sel).iter().map(|(e, _)| e.name().to_string()).collect(),
         verdict_reason: sel.reason.clone(),
+        verdict_ties: sel.ties.iter().map(|e| e.name().to_string()).collect(),
         rows,
         effects: reports,
         n_folds: data.n_folds,
