@@ -198,9 +198,46 @@ pub fn evaluate(req: &EvaluateRequest) -> Result<EvaluateResponse> {
     Ok(EvaluateResponse { vehicle: v.id, results, ranking })
 }
 
+/// The steps a plot keeps: all of them up to `max_points`; beyond, the
+/// trace is cut into buckets of equal step count and each keeps its steps of
+/// least and of most tractive power (in time order), plus the very last
+/// step. A stride would drop a short peak, a hill crest or a hard
+/// acceleration on a long route, which is what a user looks for in the plot;
+/// the powers (battery, fuel) follow the tractive power, and the speed is
+/// smooth enough either way.
+fn kept_steps(trace: &[crate::sim::Step], max_points: usize) -> Vec<usize> {
+    let n = trace.len();
+    if n <= max_points {
+        return (0..n).collect();
+    }
+    let buckets = ((max_points.saturating_sub(1)) / 2).max(1);
+    let size = n.div_ceil(buckets);
+    let mut keep = Vec::with_capacity(2 * buckets + 1);
+    for start in (0..n).step_by(size) {
+        let end = (start + size).min(n);
+        let (mut lo, mut hi) = (start, start);
+        for i in start..end {
+            if trace[i].tractive_w < trace[lo].tractive_w {
+                lo = i;
+            }
+            if trace[i].tractive_w > trace[hi].tractive_w {
+                hi = i;
+            }
+        }
+        keep.push(lo.min(hi));
+        if hi != lo {
+            keep.push(lo.max(hi));
+        }
+    }
+    if keep.last() != Some(&(n - 1)) {
+        keep.push(n - 1);
+    }
+    keep
+}
+
 fn series(trace: &[crate::sim::Step], _origin: f64, max_points: usize) -> Series {
-    let stride = trace.len().div_ceil(max_points).max(1);
-    let n = trace.len() / stride + 2;
+    let keep = kept_steps(trace, max_points);
+    let n = keep.len();
     let mut s = Series {
         distance_m: Vec::with_capacity(n),
         time_s: Vec::with_capacity(n),
@@ -229,13 +266,15 @@ fn series(trace: &[crate::sim::Step], _origin: f64, max_points: usize) -> Series
         s.mode.push(st.mode.map_or(-1, |m| m as i8));
         s.engine_rpm.push(st.engine_speed_rpm);
     };
+    let mut next = keep.iter().copied().peekable();
     for (i, st) in trace.iter().enumerate() {
         let dx = st.distance_m - prev_x;
         prev_x = st.distance_m;
         // dx·sin(atan(g)) = dx·g/√(1 + g²) (as the glider's grade force).
         let g = st.grade_pct / 100.0;
         elevation += dx * g / (1.0 + g * g).sqrt();
-        if i % stride == 0 || i + 1 == trace.len() {
+        if next.peek() == Some(&i) {
+            next.next();
             push(&mut s, st, elevation);
         }
     }
@@ -447,6 +486,35 @@ mod tests {
         let sums: Vec<Summary> = res.results.iter().map(|r| r.summary.clone()).collect();
         let by_time = rank_summaries(&sums, 0.0, Objective::Energy).unwrap();
         assert_eq!(by_time[0].route, "long fast");
+    }
+
+    /// A one-second spike of power on a long route survives the plot's
+    /// decimation (a stride of 25 steps would keep it 1 time in 25).
+    #[test]
+    fn decimated_series_keep_the_peaks() {
+        let spec = presets::preset("i3-2014").unwrap();
+        // 2 hours at 15 m/s (after 15 s at 1 m/s²) with one steep
+        // 1 s hill (30 %) in the middle.
+        let n = 7200;
+        let t: Vec<f64> = (0..=n).map(|i| i as f64).collect();
+        let v: Vec<f64> = (0..=n).map(|i| (i as f64).min(15.0)).collect();
+        let g: Vec<f64> = (0..=n).map(|i| if i == 3613 { 30.0 } else { 0.0 }).collect();
+        let route = crate::route::Route::from_cycle("long with one steep step", &t, &v, Some(&g)).unwrap();
+        let req = EvaluateRequest { vehicle: spec, routes: vec![route], soc_initial_pct: None, charge_balance: false, weight: 1.0, objective: Objective::Energy, max_series_points: Some(300) };
+        let full = simulate(&Vehicle::from_spec(&req.vehicle).unwrap(), &req.routes[0], &SimOptions { record_trace: true, ..Default::default() }).unwrap();
+        let peak_kw = full.trace.iter().map(|s| s.tractive_w).fold(f64::MIN, f64::max) / 1000.0;
+        let low_kw = full.trace.iter().map(|s| s.tractive_w).fold(f64::MAX, f64::min) / 1000.0;
+        // (at step 3613: a stride of 24 would have dropped it)
+        let res = evaluate(&req).unwrap();
+        let s = &res.results[0].series;
+        assert!(s.distance_m.len() <= 300, "{} points", s.distance_m.len());
+        assert!(s.tractive_kw.iter().any(|&p| p == peak_kw), "the {peak_kw:.1} kW peak was dropped");
+        assert!(s.tractive_kw.iter().any(|&p| p == low_kw), "the {low_kw:.1} kW low was dropped");
+        assert!(s.time_s.windows(2).all(|w| w[1] > w[0]), "points in time order");
+        assert_eq!(s.time_s.last(), full.trace.last().map(|x| &x.time_s), "the last step is kept");
+        // The elevation still climbs by the step's rise (Σ dx·g/√(1+g²) over every step, kept or not).
+        let rise = s.elevation_m.last().unwrap();
+        assert!((rise - 15.0 * 0.3 / (1.0f64 + 0.09).sqrt()).abs() < 0.5, "rise {rise}");
     }
 
     #[test]

@@ -410,6 +410,9 @@ const TRIP = path.join(FIX, 'i3-udds-heater-2500w.csv'); // ecoroute synth i3-20
 // is 57 % above this car, which buries a 2.5 kW heater).
 const CALIB = path.join(FIX, 'i3-hwfet-calibration.csv');
 const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
+// ecoroute synth i3-2014, Bypass 1 (steady 45 mph), rolling_resistance=1.3, seed 7, reduced to 1 Hz:
+// at one steady speed extra tyre drag and a headwind are the same constant force.
+const STEADY_TYRES = path.join(FIX, 'i3-bypass1-tyres-1.3.csv');
 const LEAF_TABLE = path.join(ROOT, 'routes/measured/thesis/leaf-2013-tables-4-1-4-2.csv');
 
 const diagDone = (page) => page.waitForSelector('[data-testid=diagnosis][data-state=done]');
@@ -474,6 +477,25 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   assert.ok(verdictText.includes(`Verdict: ${tripVerdict} `), verdictText);
   assert.equal(tripVerdict, 'accessory_power');
   assert.ok(watts.some((w) => w >= 2000 && w <= 3000), `a magnitude between 2000 and 3000 W among ${watts.join(', ')}`);
+});
+
+test('a trip that cannot tell two effects apart says so: the tie is marked in the candidates', async (t) => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  await diagnoseUpload(page, 'i3-2014', STEADY_TYRES, CALIB);
+  assert.equal(await errorText(page), '');
+  const verdict = await verdictName(page);
+  const reason = await page.textContent('.verdict-reason');
+  t.diagnostic(`verdict ${verdict}; ${reason}`);
+  const tied = await page.$$eval('[data-testid=candidates] tbody tr', (trs) => trs.filter((tr) => tr.querySelector('[data-testid=tie]')).map((tr) => tr.dataset.effect));
+  await shot(page, '16-diagnosis-tie');
+  assert.ok(tied.length >= 1, 'a candidate is marked as a tie');
+  assert.match(reason, /hard to tell apart/);
+  for (const e of tied) assert.ok(reason.includes(e), `the tie ${e} is named in the reason`);
+  // the injected tyres are either the verdict or marked as its tie
+  assert.ok(verdict === 'rolling_resistance' || tied.includes('rolling_resistance'), `verdict ${verdict}, ties ${tied.join(', ')}`);
+  await ctx.close();
 });
 
 test('the diagnosis share link opens in a fresh page with the same verdict, and survives a reload', async (t) => {
