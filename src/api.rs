@@ -407,6 +407,15 @@ impl CompactTrip {
     }
 }
 
+/// A log and a GPX track of the same trip as one measured-trip CSV text
+/// (`crate::io::track`), with what the pairing did as `# note:` lines: the
+/// page pairs a slot's two files this way and goes on with the text as if
+/// it had been uploaded (so share links and re-runs need nothing more).
+pub fn pair_track(log_file: &str, log: &[u8], track_file: &str, track: &[u8]) -> Result<String> {
+    let trip = crate::io::track::pair_files(log_file, log, track_file, track)?;
+    Ok(trip.to_csv(&trip.notes))
+}
+
 #[derive(Debug, Clone, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DiagnoseResponse {

@@ -246,6 +246,14 @@ pub fn diagnose(request: &str, measured: &[u8], calibrate: Option<Box<[u8]>>, va
 }
 
 #[cfg(feature = "diagnose-module")]
+/// A log (CSV bytes) and a GPX track (bytes) of the same trip, paired into
+/// one measured-trip CSV text (see `api::pair_track`).
+#[wasm_bindgen]
+pub fn pair_track(log_name: &str, log: &[u8], track_name: &str, track: &[u8]) -> Result<String, JsError> {
+    api::pair_track(log_name, log, track_name, track).map_err(err)
+}
+
+#[cfg(feature = "diagnose-module")]
 /// A shared (compact) trip back as measured-trip CSV bytes, to diagnose.
 #[wasm_bindgen]
 pub fn compact_trip_csv(compact: &str) -> Result<String, JsError> {

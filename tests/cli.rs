@@ -152,3 +152,60 @@ fn usage_errors_and_unknown_presets() {
     let (code, _, _) = ecoroute(&["fly"]);
     assert_eq!(code, 2);
 }
+
+/// A battery log without speed or elevation and a phone's GPX track of the
+/// same trip (tests/fixtures/pair, made from the e2e heater fixture by
+/// make_pair.py) diagnose as the full log does: the track gives speed and
+/// elevation, the clocks align them.
+#[test]
+fn diagnose_pairs_a_log_with_its_gpx_track() {
+    let pair = ["--measured", "tests/fixtures/pair/i3-udds-heater-log.csv", "--track", "tests/fixtures/pair/i3-udds-heater-track.gpx"];
+    let cal = ["--calibrate", "tests/e2e/fixtures/i3-hwfet-calibration.csv"];
+    let run = |measured: &[&str]| -> serde_json::Value {
+        let mut args = vec!["diagnose", "--vehicle", "i3-2014", "--json"];
+        args.extend_from_slice(measured);
+        args.extend_from_slice(&cal);
+        let (code, out, err) = ecoroute(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let paired = run(&pair);
+    let full = run(&["--measured", "tests/e2e/fixtures/i3-udds-heater-2500w.csv"]);
+    assert_eq!(paired["verdict"], "accessory_power", "{}", paired["verdict_reason"]);
+    let watts = |d: &serde_json::Value| d["effects"][0]["magnitude"].as_f64().unwrap();
+    // The fixture's injected heater is 2500 W; GPS speed instead of the wheel speed moves the fit by little.
+    assert!((watts(&paired) - 2500.0).abs() < 125.0, "paired: {} W", watts(&paired));
+    assert!((watts(&paired) - watts(&full)).abs() < 50.0, "paired {} W vs full log {} W", watts(&paired), watts(&full));
+    for k in ["measured_kj", "simulated_kj", "distance_m"] {
+        let (a, b) = (paired[k].as_f64().unwrap(), full[k].as_f64().unwrap());
+        assert!((a - b).abs() <= 0.01 * b.abs(), "{k}: paired {a} vs full {b}");
+    }
+    let notes = paired["notes"].to_string();
+    assert!(notes.contains("aligned by their clocks") && notes.contains("speed from the track"), "{notes}");
+}
+
+#[test]
+fn diagnose_names_what_is_wrong_with_a_pair() {
+    // A track given as the measured trip.
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--measured", "tests/fixtures/pair/i3-udds-heater-track.gpx"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("i3-udds-heater-track.gpx") && err.contains("GPX track") && err.contains("--track"), "{err}");
+    // A log of another day: no overlap, both spans named.
+    let dir = std::env::temp_dir().join(format!("ecoroute-cli-pair-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let late = dir.join("next-day.csv");
+    let text = std::fs::read_to_string(root().join("tests/fixtures/pair/i3-udds-heater-log.csv")).unwrap().replace("2026-06-01T", "2026-06-02T");
+    std::fs::write(&late, text).unwrap();
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--measured", late.to_str().unwrap(), "--track", "tests/fixtures/pair/i3-udds-heater-track.gpx"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("next-day.csv + tests/fixtures/pair/i3-udds-heater-track.gpx") && err.contains("2026-06-02T10:00:00Z") && err.contains("2026-06-01T10:00:00Z") && err.contains("share 0 s"), "{err}");
+    // A log without speed and no track says what to do.
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--measured", "tests/fixtures/pair/i3-udds-heater-log.csv"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("missing speed") && err.contains("GPX track"), "{err}");
+    // A track flag without its log.
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--measured", "tests/e2e/fixtures/i3-udds-heater-2500w.csv", "--calibrate-track", "tests/fixtures/pair/i3-udds-heater-track.gpx"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--calibrate-track") && err.contains("--calibrate FILE"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -76,9 +76,9 @@ export class DiagnosisView {
     for (const slot of ['measured', 'calibrate', 'validate']) {
       const input = $(`#diag-${slot}-file`);
       input.addEventListener('change', async () => {
-        const f = input.files[0];
+        const files = [...input.files];
         input.value = '';
-        if (f) await this.upload(slot, f);
+        if (files.length) await this.upload(slot, files);
       });
     }
     const panel = $('#diag-input-panel');
@@ -87,8 +87,8 @@ export class DiagnosisView {
     panel.addEventListener('drop', (e) => {
       e.preventDefault();
       panel.classList.remove('dragging');
-      const f = e.dataTransfer?.files?.[0];
-      if (f) this.upload('measured', f);
+      const files = [...(e.dataTransfer?.files || [])];
+      if (files.length) this.upload('measured', files);
     });
   }
 
@@ -107,14 +107,27 @@ export class DiagnosisView {
     return out;
   }
 
-  async upload(slot, f) {
+  /** `files`: one trip file, or a log and the GPX track of the same trip (paired by the model). */
+  async upload(slot, files) {
     this.d.clearError();
-    let bytes;
+    let item;
     try {
-      if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
-      bytes = new Uint8Array(await f.arrayBuffer());
+      if (files.length > 2) throw new Error(`${files.length} files chosen: choose one trip file, or a log and its GPX track.`);
+      const read = async (f) => {
+        if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
+        return new Uint8Array(await f.arrayBuffer());
+      };
+      const all = await Promise.all(files.map(async (f) => ({ name: f.name, bytes: await read(f) })));
+      if (all.length === 1) item = { file: all[0].name, bytes: all[0].bytes };
+      else {
+        const isTrack = (x) => /\.gpx$/i.test(x.name) || new TextDecoder().decode(x.bytes.subarray(0, 512)).includes('<gpx');
+        const tracks = all.filter(isTrack);
+        if (tracks.length !== 1) throw new Error(`${all.map((x) => x.name).join(' and ')}: two files pair only as a log (CSV) and the GPX track of the same trip.`);
+        const [track, log] = isTrack(all[0]) ? all : [all[1], all[0]];
+        const text = await this.d.callDiagnosis('pair_track', log.name, log.bytes, track.name, track.bytes);
+        item = { file: `${log.name} + ${track.name}`, bytes: new TextEncoder().encode(text) };
+      }
     } catch (e) { this.d.showError(e.message); return; }
-    const item = { file: f.name, bytes };
     const next = { ...this.inputs, [slot]: item };
     if (!next.measured) {
       // A calibration or validation trip before the measured one: keep it for later.

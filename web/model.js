@@ -104,6 +104,7 @@ export function wrapOnDemand(m) {
     self_test_panic: () => m.self_test_panic(),
     diagnose: (req, measured, calibrate, validate) => J(m.diagnose(S(req), measured, calibrate, validate)),
     compact_trip_csv: (compact) => m.compact_trip_csv(S(compact)),
+    pair_track: (logName, log, trackName, track) => m.pair_track(logName, log, trackName, track),
     parse_gpx: (file, text) => J(m.parse_gpx(file, text)),
   };
 }

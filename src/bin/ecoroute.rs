@@ -34,8 +34,9 @@ USAGE:
   ROUTE/FILE is a route CSV: nodes (distance_m,speed_mps,grade_pct,idle_s) or
   a drive cycle (time_s,speed_mps[,grade_pct]); or a GPX track; or a route
   JSON file (format ecoroute-route, as the page exports it).
-  ecoroute diagnose --vehicle ID|FILE --measured FILE [--calibrate FILE]
-                    [--validate FILE] [--set KEY=VALUE]... [--json]
+  ecoroute diagnose --vehicle ID|FILE --measured FILE [--track GPX]
+                    [--calibrate FILE [--calibrate-track GPX]]
+                    [--validate FILE [--validate-track GPX]] [--set KEY=VALUE]... [--json]
 
   diagnose compares a measured trip (CSV: time_s, speed, optional grade or
   elevation, and battery power/voltage+current or fuel rate) with the model
@@ -43,7 +44,10 @@ USAGE:
   --calibrate first fits the vehicle on another trip of the same car,
   --validate carries the fitted effect to a second trip. FILE may also be a
   component measurement: CSV `route,quantity,measured` (kWh per Appendix A row,
-  routes as files relative to it).
+  routes as files relative to it). --track pairs the log with a GPX track of
+  the same trip (aligned by the log's absolute times, ISO 8601 or seconds
+  since 1970, else from the track's start): the track gives the elevation,
+  and the speed when the log has none.
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
                  [--seed N]
   ecoroute diagnose-check [--quick] [--noise LEVEL] [--json]
@@ -106,6 +110,10 @@ struct Args {
     measured: Option<String>,
     validate: Option<String>,
     calibrate: Option<String>,
+    /// GPX tracks paired with the measured, calibration and validation logs.
+    track: Option<String>,
+    calibrate_track: Option<String>,
+    validate_track: Option<String>,
     quick: bool,
     noise: Option<f64>,
     inject: Option<String>,
@@ -141,6 +149,9 @@ fn run() -> Result<(), Failure> {
             Long("measured") => a.measured = Some(p.value()?.to_string_lossy().to_string()),
             Long("validate") => a.validate = Some(p.value()?.to_string_lossy().to_string()),
             Long("calibrate") => a.calibrate = Some(p.value()?.to_string_lossy().to_string()),
+            Long("track") => a.track = Some(p.value()?.to_string_lossy().to_string()),
+            Long("calibrate-track") => a.calibrate_track = Some(p.value()?.to_string_lossy().to_string()),
+            Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
             Long("quick") => a.quick = true,
             Long("inject") => a.inject = Some(p.value()?.to_string_lossy().to_string()),
             Long("seed") => a.seed = Some(number("--seed", p.value()?)?),
@@ -321,14 +332,15 @@ fn cmd_rank(a: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// A measured file as text: UTF-8, or Latin-1 (as the TU Munich logs are).
-fn read_measured(path: &str) -> Result<MeasuredTrip, Failure> {
-    let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read file: {e}")))?;
-    if bytes.len() > measured::MAX_FILE_BYTES {
-        return Err(Error::input(path, format!("file is {} bytes; the limit is {}", bytes.len(), measured::MAX_FILE_BYTES)).into());
+/// A measured file as text: UTF-8, or Latin-1 (as the TU Munich logs are);
+/// with a GPX track of the same trip, the pair (`ecoroute::io::track`).
+fn read_measured(path: &str, track: Option<&str>) -> Result<MeasuredTrip, Failure> {
+    let read = |p: &str| std::fs::read(p).map_err(|e| Failure::from(Error::input(p, format!("cannot read file: {e}"))));
+    let bytes = read(path)?;
+    match track {
+        Some(t) => Ok(ecoroute::io::track::pair_files(path, &bytes, t, &read(t)?)?),
+        None => Ok(measured::parse_bytes(path, &bytes)?),
     }
-    let (text, _) = measured::text_from_bytes(&bytes);
-    Ok(measured::parse(path, &text)?)
 }
 
 fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
@@ -336,8 +348,13 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     let path = a.measured.as_deref().ok_or_else(|| Failure::Usage("diagnose needs --measured FILE".into()))?;
     let mut adj = Adjusted::new(&v);
     let mut calibration = None;
+    for (flag, track, log, what) in [("--calibrate-track", &a.calibrate_track, &a.calibrate, "--calibrate"), ("--validate-track", &a.validate_track, &a.validate, "--validate")] {
+        if track.is_some() && log.is_none() {
+            return Err(Failure::Usage(format!("{flag} pairs a GPX track with the {what} log: give {what} FILE too")));
+        }
+    }
     if let Some(c) = &a.calibrate {
-        let (cal_adj, cal) = diagnosis::calibrate(&v, &read_measured(c)?)?;
+        let (cal_adj, cal) = diagnosis::calibrate(&v, &read_measured(c, a.calibrate_track.as_deref())?)?;
         adj = cal_adj;
         calibration = Some(cal);
     }
@@ -345,7 +362,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read file: {e}")))?;
         measured::text_from_bytes(&bytes).0
     };
-    if table::looks_like_table(&text) {
+    if a.track.is_none() && table::looks_like_table(&text) {
         let dir = std::path::Path::new(path).parent().map(|d| d.to_path_buf()).unwrap_or_default();
         let mut resolve = |name: &str| -> ecoroute::Result<Route> {
             let p = dir.join(name);
@@ -368,8 +385,11 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let trip = measured::parse(path, &text)?;
-    let other = a.validate.as_deref().map(read_measured).transpose()?;
+    let trip = match &a.track {
+        Some(_) => read_measured(path, a.track.as_deref())?,
+        None => measured::parse(path, &text)?,
+    };
+    let other = a.validate.as_deref().map(|p| read_measured(p, a.validate_track.as_deref())).transpose()?;
     let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
     d.calibration = calibration;
     if a.json {

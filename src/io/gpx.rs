@@ -377,6 +377,122 @@ pub fn parse_time(s: &str) -> Option<f64> {
     Some((days * 86_400 + h * 3600 + mi * 60 + sec - offset_s) as f64 + frac)
 }
 
+/// `YYYY-MM-DDTHH:MM:SSZ` of seconds since 1970 (whole seconds, UTC): the
+/// inverse of [`parse_time`], for messages.
+pub fn format_time(t: f64) -> String {
+    if !t.is_finite() {
+        return show(t);
+    }
+    let secs = t.floor() as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil from days (H. Hinnant's algorithm), proleptic Gregorian.
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem / 60 % 60, rem % 60)
+}
+
+/// A recorded track as a function of time, for pairing with a log of the
+/// same trip (`crate::io::track`): no route is built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedTrack {
+    pub file: String,
+    /// Seconds since 1970, strictly increasing.
+    pub time_s: Vec<f64>,
+    /// Distance travelled along the track, m (haversine; a move of less
+    /// than [`STANDSTILL_M`] from the last position counted is GPS drift
+    /// while standing and adds nothing).
+    pub distance_m: Vec<f64>,
+    /// Elevation, m; missing values interpolated over time (held at the
+    /// ends); `None` when no point has one.
+    pub elevation_m: Option<Vec<f64>>,
+    pub notes: Vec<String>,
+}
+
+/// Reads a GPX track's timed points. Points without `<time>` are dropped,
+/// as are points whose time does not increase and GPS glitches (faster
+/// than [`MAX_SPEED_MPS`] from the last kept point); [`RUN_LIMIT`] drops in
+/// a row is an error, as in [`parse`].
+pub fn timed_track(file: &str, text: &str) -> Result<TimedTrack> {
+    let g = read(file, text)?;
+    let mut notes = Vec::new();
+    let (mut time_s, mut distance_m, mut ele): (Vec<f64>, Vec<f64>, Vec<Option<f64>>) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut untimed, mut dropped, mut run) = (0usize, 0usize, 0usize);
+    let mut at: Option<(f64, f64)> = None; // the last position counted
+    for p in &g.points {
+        let Some(t) = p.time else {
+            untimed += 1;
+            continue;
+        };
+        if let (Some(&t_last), Some(&x_last), Some((lat, lon))) = (time_s.last(), distance_m.last(), at) {
+            let dx = haversine_m(lat, lon, p.lat, p.lon);
+            if t <= t_last || dx / (t - t_last) > MAX_SPEED_MPS {
+                dropped += 1;
+                run += 1;
+                if run >= RUN_LIMIT {
+                    return Err(Error::line(file, p.line, format!("{RUN_LIMIT} points in a row go back in time or jump faster than {MAX_SPEED_MPS} m/s: the file joins recordings that do not follow each other")));
+                }
+                continue;
+            }
+            run = 0;
+            let moved = dx >= STANDSTILL_M;
+            time_s.push(t);
+            distance_m.push(x_last + if moved { dx } else { 0.0 });
+            if moved {
+                at = Some((p.lat, p.lon));
+            }
+        } else {
+            time_s.push(t);
+            distance_m.push(0.0);
+            at = Some((p.lat, p.lon));
+        }
+        ele.push(p.ele);
+    }
+    if time_s.len() < 2 {
+        return Err(Error::input(file, format!("the {} has {} timed points; pairing it with a log needs at least 2 points with <time>", g.kind, time_s.len())));
+    }
+    if untimed > 0 {
+        notes.push(format!("{file}: {untimed} points without <time> left out"));
+    }
+    if dropped > 0 {
+        notes.push(format!("{file}: {dropped} points dropped (time not increasing, or a jump faster than {MAX_SPEED_MPS} m/s)"));
+    }
+    let known: Vec<usize> = (0..ele.len()).filter(|&i| ele[i].is_some()).collect();
+    let elevation_m = if known.is_empty() {
+        None
+    } else {
+        let (tk, zk): (Vec<f64>, Vec<f64>) = known.iter().map(|&i| (time_s[i], ele[i].unwrap_or(0.0))).unzip();
+        if known.len() < ele.len() {
+            notes.push(format!("{file}: {} of {} points have no elevation: interpolated over time", ele.len() - known.len(), ele.len()));
+        }
+        Some(time_s.iter().map(|&t| interp_clamped(&tk, &zk, t)).collect())
+    };
+    Ok(TimedTrack { file: file.to_string(), time_s, distance_m, elevation_m, notes })
+}
+
+/// Linear interpolation in increasing `x`, held at the ends.
+pub(crate) fn interp_clamped(x: &[f64], y: &[f64], at: f64) -> f64 {
+    let n = x.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if at <= x[0] {
+        return y[0];
+    }
+    if at >= x[n - 1] {
+        return y[n - 1];
+    }
+    let j = x.partition_point(|&v| v <= at).clamp(1, n - 1);
+    let (x0, x1) = (x[j - 1], x[j]);
+    y[j - 1] + (y[j] - y[j - 1]) * (at - x0) / (x1 - x0)
+}
+
 /// Great-circle distance, m (haversine on a sphere of [`EARTH_RADIUS_M`]).
 pub fn haversine_m(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
     let (p1, p2) = (lat1.to_radians(), lat2.to_radians());
@@ -966,6 +1082,33 @@ fn scale_runs(nodes: &mut [Node], dts: &[f64], notes: &mut Vec<String>) {
 mod tests {
     use super::*;
 
+    #[test]
+    fn format_time_is_the_inverse_of_parse_time() {
+        for s in ["1970-01-01T00:00:00Z", "2000-02-29T23:59:59Z", "2026-12-15T05:40:01Z", "1969-07-20T20:17:40Z", "2100-03-01T00:00:00Z"] {
+            assert_eq!(format_time(parse_time(s).unwrap()), s);
+        }
+        assert_eq!(format_time(parse_time("2026-06-01T12:00:00+02:00").unwrap()), "2026-06-01T10:00:00Z");
+    }
+
+    #[test]
+    fn a_timed_track_drops_untimed_and_backward_points_and_ignores_standing_drift() {
+        let g = r#"<gpx><trk><trkseg>
+<trkpt lat="0" lon="0"><time>2026-06-01T10:00:00Z</time></trkpt>
+<trkpt lat="0" lon="0.000001"><time>2026-06-01T10:00:01Z</time></trkpt>
+<trkpt lat="0" lon="0.001"></trkpt>
+<trkpt lat="0" lon="0.001"><time>2026-06-01T10:00:00Z</time></trkpt>
+<trkpt lat="0" lon="0.001"><ele>12</ele><time>2026-06-01T10:00:11Z</time></trkpt>
+</trkseg></trk></gpx>"#;
+        let t = timed_track("d.gpx", g).unwrap();
+        assert_eq!(t.time_s.len(), 3);
+        // 0.11 m of drift adds nothing; then 111 m.
+        assert_eq!(t.distance_m[1], 0.0);
+        assert!((t.distance_m[2] - 111.19).abs() < 0.1, "{}", t.distance_m[2]);
+        assert_eq!(t.elevation_m, Some(vec![12.0, 12.0, 12.0]));
+        assert!(t.notes.iter().any(|n| n.contains("1 points without <time>")) && t.notes.iter().any(|n| n.contains("1 points dropped")), "{:?}", t.notes);
+        assert!(timed_track("one.gpx", r#"<gpx><trk><trkseg><trkpt lat="0" lon="0"><time>2026-06-01T10:00:00Z</time></trkpt></trkseg></trk></gpx>"#).unwrap_err().to_string().contains("1 timed points"));
+    }
+
     /// A GPX 1.1 document around `body` (the inside of <trkseg>).
     fn gpx(body: &str) -> String {
         format!(
@@ -991,20 +1134,7 @@ mod tests {
     }
 
     fn iso(t: f64) -> String {
-        // Inverse of parse_time for tests (UTC, whole seconds).
-        let secs = t.round() as i64;
-        let days = secs.div_euclid(86_400);
-        let rem = secs.rem_euclid(86_400);
-        let z = days + 719_468;
-        let era = z.div_euclid(146_097);
-        let doe = z - era * 146_097;
-        let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-        let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-        let mp = (5 * doy + 2) / 153;
-        let d = doy - (153 * mp + 2) / 5 + 1;
-        let m = if mp < 10 { mp + 3 } else { mp - 9 };
-        let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
-        format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem / 60 % 60, rem % 60)
+        format_time(t.round())
     }
 
     #[test]

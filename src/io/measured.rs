@@ -48,6 +48,11 @@ pub const DEFAULT_GRADE_WINDOW_M: f64 = 150.0;
 pub const NEGATIVE_SPEED_NOISE_MPS: f64 = 0.5;
 /// Grades are clamped to ± this, %.
 pub const GRADE_LIMIT_PCT: f64 = 30.0;
+/// A time column whose first value is at least this many seconds is read
+/// as seconds since 1970 (2001-09-09 on): no trip lasts 30 years.
+pub const EPOCH_FROM_S: f64 = 1.0e9;
+/// Most `# note:` comments read into [`MeasuredTrip::notes`].
+const MAX_COMMENT_NOTES: usize = 50;
 
 /// 1 ft in m (exact).
 const M_PER_FT: f64 = 0.3048;
@@ -112,6 +117,10 @@ pub struct MeasuredTrip {
     pub file: String,
     /// Strictly increasing, the first 0, s.
     pub time_s: Vec<f64>,
+    /// When the log's time column is absolute (ISO 8601 cells, or numbers
+    /// of seconds since 1970 beyond [`EPOCH_FROM_S`]): the first sample's
+    /// time, s since 1970-01-01T00:00:00Z. What a GPX track is aligned by.
+    pub time_origin_s: Option<f64>,
     /// ≥ 0, m/s.
     pub speed_mps: Vec<f64>,
     pub grade_pct: Option<Vec<f64>>,
@@ -144,11 +153,15 @@ pub fn text_from_bytes(bytes: &[u8]) -> (String, bool) {
 
 /// [`text_from_bytes`] then [`parse`], with a note when Latin-1 was assumed.
 pub fn parse_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
+    parse_bytes_with(file, bytes, true)
+}
+
+fn parse_bytes_with(file: &str, bytes: &[u8], need_speed: bool) -> Result<MeasuredTrip> {
     if bytes.len() > MAX_FILE_BYTES {
         return Err(Error::input(file, format!("file is {} bytes; the limit is {MAX_FILE_BYTES}", bytes.len())));
     }
     let (text, latin1) = text_from_bytes(bytes);
-    let mut trip = parse_text(file, &text)?;
+    let mut trip = parse_text(file, &text, need_speed)?;
     if latin1 {
         trip.notes.insert(0, "the file is not valid UTF-8: read as Latin-1 (ISO 8859-1)".to_string());
     }
@@ -307,8 +320,8 @@ fn unit_key(text: &str) -> String {
 }
 
 const COMMON: &[&str] = &["measured", "meas", "actual", "act", "value", "val", "raw"];
-const TIME_CORE: &[&str] = &["time", "t", "seconds", "sec"];
-const TIME_EXTRA: &[&str] = &["elapsed", "test", "trip", "relative", "rel", "run", "log", "sample"];
+const TIME_CORE: &[&str] = &["time", "t", "seconds", "sec", "timestamp", "datetime"];
+const TIME_EXTRA: &[&str] = &["elapsed", "test", "trip", "relative", "rel", "run", "log", "sample", "utc", "gps", "unix", "epoch"];
 const SPEED_CORE: &[&str] = &["speed", "velocity", "spd", "vel", "v"];
 const SPEED_EXTRA: &[&str] = &["vehicle", "veh", "dyno", "roller", "gps", "ground", "can", "obd", "car", "road"];
 const GRADE_CORE: &[&str] = &["grade", "slope", "gradient", "incline", "inclination"];
@@ -610,7 +623,14 @@ pub fn parse(file: &str, text: &str) -> Result<MeasuredTrip> {
     if text.len() > MAX_FILE_BYTES {
         return Err(Error::input(file, format!("file text is {} bytes; the limit is {MAX_FILE_BYTES}", text.len())));
     }
-    parse_text(file, text)
+    parse_text(file, text, true)
+}
+
+/// Parses the log half of a log + GPX track pair (see
+/// [`crate::io::track::with_track`]): as [`parse`], but the speed column may
+/// be missing (then `speed_mps` is empty and the track gives it).
+pub fn parse_log_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
+    parse_bytes_with(file, bytes, false)
 }
 
 /// A used column: its index in the row, header, quantity, conversion, values.
@@ -650,7 +670,7 @@ fn fill_gaps(v: &mut [f64]) -> bool {
     true
 }
 
-fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
+fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> {
     if text.contains('\0') {
         return Err(Error::input(file, "the file contains NUL bytes: a binary file or UTF-16 text, not a CSV text file (save it as UTF-8 or Latin-1 CSV)"));
     }
@@ -661,6 +681,7 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
     let mut slots: Vec<Slot> = Vec::new();
     let mut lines_of_rows: Vec<usize> = Vec::new();
     let mut comma_rows = 0usize;
+    let mut iso_times = 0usize;
     let mut cells: Vec<&str> = Vec::new();
 
     for (i, raw) in text.lines().enumerate() {
@@ -674,17 +695,24 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
             let c = c.trim();
             if c.len() >= 5 && c.is_char_boundary(5) && c[..5].eq_ignore_ascii_case("name:") && name.is_none() {
                 name = Some(c[5..].trim().to_string());
+            } else if c.len() >= 5 && c.is_char_boundary(5) && c[..5].eq_ignore_ascii_case("note:") && notes.len() < MAX_COMMENT_NOTES {
+                // What was done to the file before (e.g. a pairing with a track), kept for the reader.
+                notes.push(c[5..].trim().chars().take(300).collect());
             }
             continue;
         }
         match &header {
+            None if trimmed.starts_with('<') => {
+                let what = if text.contains("<gpx") { "a GPX track" } else { "XML" };
+                return Err(Error::line(file, line_no, format!("this is {what}, not a CSV log: a track has no energy channel; give the log (CSV) of the same trip and the track with it (`--track` on the command line; in the page, choose or drop both files together)")));
+            }
             None => {
                 let sep = detect_separator(line).ok_or_else(|| {
                     Error::line(file, line_no, format!("the header `{}` has a single column; expected columns separated by `,`, `;` or tab, at least time and speed", shown(trimmed)))
                 })?;
                 split_cells(line, sep, &mut cells);
                 let headers: Vec<String> = cells.iter().map(|c| unquote(c)).collect();
-                slots = assign_columns(file, line_no, &headers, &mut notes, &mut ignored)?;
+                slots = assign_columns(file, line_no, &headers, &mut notes, &mut ignored, need_speed)?;
                 header = Some((line_no, sep, headers.len(), headers));
             }
             Some((_, sep, n_cells, headers)) => {
@@ -714,8 +742,17 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
                         s.values.push(f64::NAN);
                         continue;
                     }
+                    if s.q == Q::Time {
+                        // An ISO 8601 time stamp (as loggers and GPX write them): seconds since 1970.
+                        if let Some(t) = number(cell, comma_ok).is_none().then(|| crate::io::gpx::parse_time(unquote(cell).trim())).flatten() {
+                            iso_times += 1;
+                            s.values.push(t);
+                            continue;
+                        }
+                    }
                     let (v, comma) = number(cell, comma_ok).ok_or_else(|| {
-                        Error::line(file, line_no, format!("column `{}`: expected a number, got {:?}", headers[s.index], shown(&unquote(cell))))
+                        let expected = if s.q == Q::Time { "a number or an ISO 8601 time (YYYY-MM-DDTHH:MM:SS[.fff][Z|±HH:MM])" } else { "a number" };
+                        Error::line(file, line_no, format!("column `{}`: expected {expected}, got {:?}", headers[s.index], shown(&unquote(cell))))
                     })?;
                     had_comma |= comma;
                     s.values.push(v * s.conv.scale + s.conv.offset);
@@ -775,9 +812,17 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
     for t in time_s.iter_mut() {
         *t -= t0;
     }
+    let time_origin_s = if iso_times > 0 || t0 >= EPOCH_FROM_S { Some(t0) } else { None };
+    if iso_times > 0 && iso_times < time_s.len() {
+        notes.push(format!("column `{time_header}`: {iso_times} of {} cells are ISO 8601 times, the others numbers: all are taken as seconds since 1970", time_s.len()));
+    }
 
     // Speed: small negative noise clamped.
-    let (mut speed_mps, speed_header, speed_conv) = take(Q::Speed).ok_or_else(|| Error::input(file, "internal: no speed column"))?;
+    let (mut speed_mps, speed_header, speed_conv) = match take(Q::Speed) {
+        Some(c) => c,
+        None if !need_speed => (Vec::new(), String::new(), Conv { scale: 1.0, offset: 0.0, unit: "m/s", fuel: None }),
+        None => return Err(Error::input(file, "internal: no speed column")),
+    };
     let (mut clamped, mut lowest) = (0usize, 0.0f64);
     for (k, v) in speed_mps.iter_mut().enumerate() {
         if *v < 0.0 {
@@ -813,38 +858,19 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
         _ => FuelChannel::PowerW(v),
     });
 
-    let accel = accelerating(&time_s, &speed_mps);
+    // Without a speed (a log a GPX track completes) the sign is judged once
+    // the track has given the speed (`crate::io::track`).
     let battery_power_w = if let Some((p, header, _)) = take(Q::BatteryPower) {
-        let (pos, neg) = signs_while(&p, &accel);
-        if pos + neg >= SIGN_MIN_SAMPLES && neg > SIGN_MAJORITY * pos {
-            notes.push(format!(
-                "column `{header}` is negative on {neg} of {} accelerating samples; battery power is taken as positive = discharge: check the logger's sign convention",
-                pos + neg
-            ));
+        if !speed_mps.is_empty() {
+            check_battery_sign(&time_s, &speed_mps, &p, &header, &mut notes);
         }
         Some(p)
     } else {
         match (take(Q::BatteryVoltage), take(Q::BatteryCurrent)) {
             (Some((v, _, _)), Some((i, _, _))) => {
                 let mut p: Vec<f64> = v.iter().zip(&i).map(|(v, i)| v * i).collect();
-                let (pos, neg) = signs_while(&p, &accel);
-                if pos + neg < SIGN_MIN_SAMPLES {
-                    notes.push(format!(
-                        "too few accelerating samples ({}) to tell the sign convention of the battery current: taken as positive = discharge",
-                        pos + neg
-                    ));
-                } else if neg > SIGN_MAJORITY * pos {
-                    for x in p.iter_mut() {
-                        *x = -*x;
-                    }
-                    notes.push(format!("battery current is negative while accelerating: taken as negative = discharge ({neg} of {} accelerating samples)", pos + neg));
-                } else if pos > SIGN_MAJORITY * neg {
-                    notes.push(format!("battery current is positive while accelerating: taken as positive = discharge ({pos} of {} accelerating samples)", pos + neg));
-                } else {
-                    notes.push(format!(
-                        "the sign convention of the battery current is unclear (positive on {pos} of {} accelerating samples): taken as positive = discharge",
-                        pos + neg
-                    ));
+                if !speed_mps.is_empty() {
+                    orient_battery_current(&time_s, &speed_mps, &mut p, &mut notes);
                 }
                 Some(p)
             }
@@ -857,12 +883,12 @@ fn parse_text(file: &str, text: &str) -> Result<MeasuredTrip> {
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         super::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, columns, ignored, notes })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, columns, ignored, notes })
 }
 
 /// Classifies the headers and picks the columns to read: the first of each
 /// quantity; checks that time, speed and an energy channel are there.
-fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Vec<String>, ignored: &mut Vec<String>) -> Result<Vec<Slot>> {
+fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Vec<String>, ignored: &mut Vec<String>, need_speed: bool) -> Result<Vec<Slot>> {
     let mut slots: Vec<Slot> = Vec::new();
     let mut rejected: Vec<String> = Vec::new();
     for (index, h) in headers.iter().enumerate() {
@@ -924,8 +950,8 @@ fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Ve
     if !has(Q::Time) {
         missing.push("time (e.g. `time_s`, `Time [s]`)");
     }
-    if !has(Q::Speed) {
-        missing.push("speed (e.g. `speed_mps`, `speed_kmh`, `speed_mph`, `Velocity [km/h]`)");
+    if !has(Q::Speed) && need_speed {
+        missing.push("speed (e.g. `speed_mps`, `speed_kmh`, `speed_mph`, `Velocity [km/h]`; or pair the log with a GPX track of the trip)");
     }
     if !energy {
         missing.push("an energy channel: battery power (`battery_power_kw`, `battery_power_w`), battery voltage and current (`battery_voltage_v` and `battery_current_a`, `Battery Voltage [V]` and `Battery Current [A]`) or fuel (`fuel_rate_gps`, `fuel_rate_ccps`, `fuel_power_kw`)");
@@ -949,6 +975,37 @@ fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Ve
 
 /// Whether each sample accelerates (speed change over about ±0.5 s, or over
 /// the neighbours on coarser logs) harder than 0.3 m/s² above 2 m/s.
+/// A battery power column that is negative while accelerating is probably
+/// logged as positive = charge: said in a note (the column is used as it is).
+pub(crate) fn check_battery_sign(time_s: &[f64], speed_mps: &[f64], p: &[f64], header: &str, notes: &mut Vec<String>) {
+    let (pos, neg) = signs_while(p, &accelerating(time_s, speed_mps));
+    if pos + neg >= SIGN_MIN_SAMPLES && neg > SIGN_MAJORITY * pos {
+        notes.push(format!(
+            "column `{header}` is negative on {neg} of {} accelerating samples; battery power is taken as positive = discharge: check the logger's sign convention",
+            pos + neg
+        ));
+    }
+}
+
+/// Battery voltage × current: the current's sign convention is taken from
+/// the samples accelerating hard (the battery discharges there), `p`
+/// flipped when it says negative = discharge, and said in a note.
+pub(crate) fn orient_battery_current(time_s: &[f64], speed_mps: &[f64], p: &mut [f64], notes: &mut Vec<String>) {
+    let (pos, neg) = signs_while(p, &accelerating(time_s, speed_mps));
+    if pos + neg < SIGN_MIN_SAMPLES {
+        notes.push(format!("too few accelerating samples ({}) to tell the sign convention of the battery current: taken as positive = discharge", pos + neg));
+    } else if neg > SIGN_MAJORITY * pos {
+        for x in p.iter_mut() {
+            *x = -*x;
+        }
+        notes.push(format!("battery current is negative while accelerating: taken as negative = discharge ({neg} of {} accelerating samples)", pos + neg));
+    } else if pos > SIGN_MAJORITY * neg {
+        notes.push(format!("battery current is positive while accelerating: taken as positive = discharge ({pos} of {} accelerating samples)", pos + neg));
+    } else {
+        notes.push(format!("the sign convention of the battery current is unclear (positive on {pos} of {} accelerating samples): taken as positive = discharge", pos + neg));
+    }
+}
+
 fn accelerating(t: &[f64], v: &[f64]) -> Vec<bool> {
     let n = t.len().min(v.len());
     let mut out = vec![false; n];
@@ -1118,6 +1175,50 @@ impl MeasuredTrip {
         out
     }
 
+
+    /// The trip as measured-trip CSV text that [`parse`] reads back to the
+    /// same samples: time from 0 (s), speed (m/s), grade (%) and elevation
+    /// (m) when present, ambient (°C), battery power (kW, positive =
+    /// discharge), fuel in its own kind (g/s, cm³/s or kW), SoC (%); numbers
+    /// in their shortest exact form. The name and `notes` become `# name:`
+    /// and `# note:` comments.
+    pub fn to_csv(&self, notes: &[String]) -> String {
+        let mut cols: Vec<(&str, &[f64], f64)> = vec![("time_s", &self.time_s, 1.0), ("speed_mps", &self.speed_mps, 1.0)];
+        if let Some(g) = &self.grade_pct {
+            cols.push(("grade_pct", g, 1.0));
+        }
+        if let Some(z) = &self.elevation_m {
+            cols.push(("elevation_m", z, 1.0));
+        }
+        if let Some(a) = &self.ambient_c {
+            cols.push(("ambient_c", a, 1.0));
+        }
+        if let Some(p) = &self.battery_power_w {
+            cols.push(("battery_power_kw", p, 1e-3));
+        }
+        match &self.fuel {
+            Some(FuelChannel::MassGps(v)) => cols.push(("fuel_rate_gps", v, 1.0)),
+            Some(FuelChannel::VolumeCcps(v)) => cols.push(("fuel_rate_ccps", v, 1.0)),
+            Some(FuelChannel::PowerW(v)) => cols.push(("fuel_power_kw", v, 1e-3)),
+            None => {}
+        }
+        if let Some(s) = &self.soc_pct {
+            cols.push(("soc_pct", s, 1.0));
+        }
+        let one_line = |s: &str| s.replace(['\n', '\r'], " ");
+        let mut out = format!("# name: {}\n", one_line(&self.name));
+        for n in notes {
+            out += &format!("# note: {}\n", one_line(n));
+        }
+        out += &cols.iter().map(|c| c.0).collect::<Vec<_>>().join(",");
+        out.push('\n');
+        for k in 0..self.time_s.len() {
+            let row: Vec<String> = cols.iter().map(|(_, v, scale)| format!("{}", v.get(k).copied().unwrap_or(f64::NAN) * scale)).collect();
+            out += &row.join(",");
+            out.push('\n');
+        }
+        out
+    }
     /// The same trip resampled to a coarser uniform time step: output sample
     /// `i` is stamped `t0 + i·dt_s` and holds the time-weighted mean of each
     /// channel over `[t0 + i·dt_s, t0 + (i+1)·dt_s)`, each input sample holding
@@ -1583,6 +1684,7 @@ mod tests {
             name: String::new(),
             file: String::new(),
             time_s: vec![],
+            time_origin_s: None,
             speed_mps: vec![],
             grade_pct: None,
             elevation_m: Some(vec![]),

@@ -5,6 +5,7 @@ pub mod gpx;
 pub mod measured;
 pub mod route_csv;
 pub mod route_json;
+pub mod track;
 
 /// A route name from a file path when the file names none: the file name
 /// without its directory and without `.ext` (any case), e.g. `udds`.

@@ -413,6 +413,10 @@ const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
 // ecoroute synth i3-2014, Bypass 1 (steady 45 mph), rolling_resistance=1.3, seed 7, reduced to 1 Hz:
 // at one steady speed extra tyre drag and a headwind are the same constant force.
 const STEADY_TYRES = path.join(FIX, 'i3-bypass1-tyres-1.3.csv');
+// The heater trip split as two devices log it (tests/fixtures/pair/make_pair.py): a battery log with
+// ISO 8601 times and no speed or elevation, and a phone's GPX track of the same trip.
+const PAIR_LOG = path.join(ROOT, 'tests/fixtures/pair/i3-udds-heater-log.csv');
+const PAIR_TRACK = path.join(ROOT, 'tests/fixtures/pair/i3-udds-heater-track.gpx');
 const LEAF_TABLE = path.join(ROOT, 'routes/measured/thesis/leaf-2013-tables-4-1-4-2.csv');
 
 const diagDone = (page) => page.waitForSelector('[data-testid=diagnosis][data-state=done]');
@@ -477,6 +481,36 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   assert.ok(verdictText.includes(`Verdict: ${tripVerdict} `), verdictText);
   assert.equal(tripVerdict, 'accessory_power');
   assert.ok(watts.some((w) => w >= 2000 && w <= 3000), `a magnitude between 2000 and 3000 W among ${watts.join(', ')}`);
+});
+
+test('a battery log and the GPX track of the same trip, chosen together, are diagnosed as one trip and shared', async (t) => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  await diagnoseUpload(page, 'i3-2014', [PAIR_TRACK, PAIR_LOG], CALIB);
+  assert.equal(await errorText(page), '');
+  assert.match(await page.textContent('#diag-measured-name'), /i3-udds-heater-log\.csv \+ i3-udds-heater-track\.gpx/);
+  const verdict = await verdictName(page);
+  const watts = await wattMagnitudes(page);
+  const notes = await page.textContent('[data-testid=diagnosis]');
+  t.diagnostic(`verdict ${verdict}; W magnitudes ${watts.join(', ')}`);
+  await shot(page, '17-diagnosis-log-and-track');
+  assert.equal(verdict, 'accessory_power');
+  assert.ok(watts.some((w) => w >= 2250 && w <= 2750), `the 2500 W heater among ${watts.join(', ')}`);
+  assert.match(notes, /aligned by their clocks/);
+  assert.match(notes, /speed from the track/);
+  // The link carries the paired trip's 1 Hz copy: a fresh page gets the same verdict.
+  const link = await shareUrl(page);
+  await ctx.close();
+  const ctx2 = await context();
+  const fresh = await open(ctx2, link.slice(server.url.length));
+  await diagDone(fresh);
+  assert.equal(await verdictName(fresh), 'accessory_power');
+  // A GPX track alone is refused with what to do, naming the file.
+  await fresh.setInputFiles('[data-testid=measured-upload]', PAIR_TRACK);
+  await fresh.waitForFunction(() => /this is a GPX track, not a CSV log/.test(document.body.textContent));
+  assert.match(await fresh.textContent('body'), /i3-udds-heater-track\.gpx: line 1: this is a GPX track/);
+  await ctx2.close();
 });
 
 test('a trip that cannot tell two effects apart says so: the tie is marked in the candidates', async (t) => {

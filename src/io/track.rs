@@ -1,0 +1,241 @@
+//! A log and a GPX track of the same trip, paired: many loggers (a BMS or
+//! OBD reader, a fuel meter) record the energy but not the road, while a
+//! phone records where and when (and how high) the car was. The pair is one
+//! measured trip for the diagnosis.
+//!
+//! - **Alignment.** A log whose time column is absolute (ISO 8601 cells, or
+//!   seconds since 1970: [`MeasuredTrip::time_origin_s`]) is placed on the
+//!   track by its clock; a log with relative time is taken to start with
+//!   the track's first timed point (said in the notes). Only the log's
+//!   samples within the track's time span are kept; fewer than
+//!   [`MIN_OVERLAP_S`] of overlap is an error that names both spans.
+//! - **Speed.** The log's own speed column when it has one (a wheel speed
+//!   is better than GPS); otherwise the track's: the distance along it
+//!   (see [`gpx::timed_track`]), differenced over ±[`SPEED_HALF_WINDOW_S`]
+//!   around each sample.
+//! - **Elevation.** The log's own grade or elevation when it has one;
+//!   otherwise the track's elevation at each sample (the diagnosis smooths
+//!   it over distance as for any logged elevation).
+
+use crate::error::{Error, Result};
+use crate::io::gpx::{self, format_time, interp_clamped, TimedTrack};
+use crate::io::measured::{self, Column, FuelChannel, MeasuredTrip};
+
+/// Least time the log and the track must share, s.
+pub const MIN_OVERLAP_S: f64 = 60.0;
+/// Speed from the track: distance differenced over ± this around a sample, s.
+pub const SPEED_HALF_WINDOW_S: f64 = 1.0;
+/// The log may start or end this much outside the track without a note, s
+/// (a logger and a phone started by hand).
+const END_SLACK_S: f64 = 2.0;
+
+/// Pairs a log (parsed with [`crate::io::measured::parse_log_bytes`]) with a
+/// GPX track of the same trip (module docs).
+pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip> {
+    let both = format!("{} + {}", log.file, track.file);
+    let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
+    let mut notes = Vec::new();
+    let origin = match log.time_origin_s {
+        Some(o) => {
+            notes.push(format!("{} and {} aligned by their clocks (the log starts {})", log.file, track.file, format_time(o)));
+            o
+        }
+        None => {
+            notes.push(format!("{} has relative times: taken to start with the first timed point of {} ({}); give the log absolute times (ISO 8601 or seconds since 1970) to align by the clock", log.file, track.file, format_time(a)));
+            a
+        }
+    };
+    let n = log.time_s.len();
+    let keep: Vec<usize> = (0..n).filter(|&k| (a..=b).contains(&(origin + log.time_s[k]))).collect();
+    let span = |k: &[usize]| if k.len() >= 2 { log.time_s[k[k.len() - 1]] - log.time_s[k[0]] } else { 0.0 };
+    if keep.len() < 3 || span(&keep) < MIN_OVERLAP_S {
+        let log_end = origin + log.time_s[n - 1];
+        // A clock off by whole quarter hours (up to 14 h) is a log written in local time.
+        let off_s = origin - a;
+        let quarters = (off_s / 900.0).round();
+        let zone = if log.time_origin_s.is_some() && quarters != 0.0 && quarters.abs() <= 56.0 && (off_s - 900.0 * quarters).abs() <= 120.0 {
+            format!(" (the log's clock is {:+.2} h from the track's: if it is local time, give its times with their UTC offset, e.g. 2026-06-01T12:00:00+02:00)", quarters / 4.0)
+        } else {
+            String::new()
+        };
+        return Err(Error::input(
+            &both,
+            format!(
+                "the log ({} to {}) and the track ({} to {}) share {:.0} s; pairing needs at least {MIN_OVERLAP_S:.0} s of the same trip{zone}",
+                format_time(origin),
+                format_time(log_end),
+                format_time(a),
+                format_time(b),
+                span(&keep)
+            ),
+        ));
+    }
+    let (first, last) = (keep[0], keep[keep.len() - 1]);
+    let before = log.time_s[first];
+    let after = log.time_s[n - 1] - log.time_s[last];
+    if before > END_SLACK_S || after > END_SLACK_S {
+        notes.push(format!("the log runs {before:.0} s before and {after:.0} s after the track: those samples are left out"));
+    }
+    let slice = |v: &[f64]| -> Vec<f64> { v[first..=last].to_vec() };
+    let epoch: Vec<f64> = (first..=last).map(|k| origin + log.time_s[k]).collect();
+    let mut out = log.clone();
+    out.file = both;
+    out.time_s = (first..=last).map(|k| log.time_s[k] - before).collect();
+    out.time_origin_s = Some(origin + before);
+    out.columns = log.columns.clone();
+    if log.speed_mps.is_empty() {
+        let d = |t: f64| interp_clamped(&track.time_s, &track.distance_m, t);
+        out.speed_mps = epoch
+            .iter()
+            .map(|&t| {
+                let (lo, hi) = ((t - SPEED_HALF_WINDOW_S).max(a), (t + SPEED_HALF_WINDOW_S).min(b));
+                if hi > lo { ((d(hi) - d(lo)) / (hi - lo)).max(0.0) } else { 0.0 }
+            })
+            .collect();
+        out.columns.push(Column { header: format!("{}: positions", track.file), quantity: "speed".into(), unit: "m/s".into() });
+        notes.push(format!("speed from the track's positions ({} s differences): GPS speed, noisier than a wheel speed", 2.0 * SPEED_HALF_WINDOW_S));
+    } else {
+        out.speed_mps = slice(&log.speed_mps);
+        notes.push(format!("speed from the log's column; {} gives the elevation only", track.file));
+    }
+    if log.grade_pct.is_none() && log.elevation_m.is_none() {
+        match &track.elevation_m {
+            Some(z) => {
+                out.elevation_m = Some(epoch.iter().map(|&t| interp_clamped(&track.time_s, z, t)).collect());
+                out.columns.push(Column { header: format!("{}: <ele>", track.file), quantity: "elevation".into(), unit: "m".into() });
+            }
+            None => notes.push(format!("{} has no elevation and the log no grade: the trip is taken as flat", track.file)),
+        }
+    } else {
+        out.grade_pct = log.grade_pct.as_deref().map(slice);
+        out.elevation_m = log.elevation_m.as_deref().map(slice);
+        notes.push("grade from the log's own column, not the track's elevation".to_string());
+    }
+    out.ambient_c = log.ambient_c.as_deref().map(slice);
+    out.battery_power_w = log.battery_power_w.as_deref().map(slice);
+    if log.speed_mps.is_empty() {
+        // The log's battery sign could not be judged without a speed: now it can.
+        if let Some(p) = out.battery_power_w.as_mut() {
+            match log.columns.iter().find(|c| c.quantity == "battery_power") {
+                Some(c) => measured::check_battery_sign(&out.time_s, &out.speed_mps, p, &c.header, &mut notes),
+                None => measured::orient_battery_current(&out.time_s, &out.speed_mps, p, &mut notes),
+            }
+        }
+    }
+    out.soc_pct = log.soc_pct.as_deref().map(slice);
+    out.fuel = log.fuel.as_ref().map(|f| match f {
+        FuelChannel::MassGps(v) => FuelChannel::MassGps(slice(v)),
+        FuelChannel::VolumeCcps(v) => FuelChannel::VolumeCcps(slice(v)),
+        FuelChannel::PowerW(v) => FuelChannel::PowerW(slice(v)),
+    });
+    notes.extend(track.notes.iter().cloned());
+    notes.extend(log.notes.iter().cloned());
+    out.notes = notes;
+    Ok(out)
+}
+
+/// [`with_track`] from the two files' contents.
+pub fn pair_files(log_file: &str, log: &[u8], track_file: &str, track: &[u8]) -> Result<MeasuredTrip> {
+    let trip = crate::io::measured::parse_log_bytes(log_file, log)?;
+    let (text, _) = crate::io::measured::text_from_bytes(track);
+    let t = gpx::timed_track(track_file, &text)?;
+    with_track(&trip, &t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::measured::parse_log_bytes;
+
+    /// 200 s east along the equator at 10 m/s, one point a second, climbing
+    /// 0.1 m a second, from 2026-06-01T10:00:00Z.
+    fn track(with_ele: bool) -> TimedTrack {
+        let mut g = String::from("<gpx version=\"1.1\"><trk><trkseg>\n");
+        for k in 0..=200 {
+            let lon = (10.0 * k as f64) / (gpx::EARTH_RADIUS_M * std::f64::consts::PI / 180.0);
+            let ele = if with_ele { format!("<ele>{}</ele>", 100.0 + 0.1 * k as f64) } else { String::new() };
+            g += &format!("<trkpt lat=\"0\" lon=\"{lon:.9}\">{ele}<time>2026-06-01T10:{:02}:{:02}Z</time></trkpt>\n", k / 60, k % 60);
+        }
+        g += "</trkseg></trk></gpx>\n";
+        gpx::timed_track("t.gpx", &g).unwrap()
+    }
+
+    fn log(header: &str, rows: impl Fn(usize) -> String, n: usize) -> MeasuredTrip {
+        let mut s = format!("{header}\n");
+        for k in 0..n {
+            s += &rows(k);
+            s.push('\n');
+        }
+        parse_log_bytes("log.csv", s.as_bytes()).unwrap()
+    }
+
+    #[test]
+    fn a_relative_log_takes_speed_and_elevation_from_the_track() {
+        let l = log("time_s,battery_power_kw", |k| format!("{k},{}", 5.0), 150);
+        let p = with_track(&l, &track(true)).unwrap();
+        assert_eq!(p.time_s.len(), 150);
+        assert_eq!(p.time_origin_s, gpx::parse_time("2026-06-01T10:00:00Z"));
+        // 10 m/s inside (the first sample's window is one-sided, still 10 m/s).
+        assert!(p.speed_mps.iter().all(|v| (v - 10.0).abs() < 0.01), "{:?}", &p.speed_mps[..5]);
+        let z = p.elevation_m.as_ref().unwrap();
+        assert!((z[100] - 110.0).abs() < 1e-6, "{}", z[100]);
+        assert!(p.notes.iter().any(|n| n.contains("relative times")), "{:?}", p.notes);
+        assert_eq!(p.battery_power_w.as_ref().unwrap().len(), 150);
+    }
+
+    #[test]
+    fn an_absolute_log_is_placed_by_its_clock_and_cut_to_the_track() {
+        // Starts 20 s before the track, ends 20 s after it: 201 of 241 samples kept.
+        let start = gpx::parse_time("2026-06-01T09:59:40Z").unwrap();
+        let l = log("time_s,speed_kmh,fuel_rate_gps", |k| format!("{},36,1.0", start + k as f64), 241);
+        assert_eq!(l.time_origin_s, Some(start));
+        let p = with_track(&l, &track(false)).unwrap();
+        assert_eq!(p.time_s.len(), 201);
+        assert_eq!(p.time_s[0], 0.0);
+        assert_eq!(p.time_origin_s, gpx::parse_time("2026-06-01T10:00:00Z"));
+        // The log's own speed is kept; no elevation anywhere: flat, said so.
+        assert!(p.speed_mps.iter().all(|v| (v - 10.0).abs() < 1e-9));
+        assert!(p.elevation_m.is_none() && p.grade_pct.is_none());
+        assert!(p.notes.iter().any(|n| n.contains("taken as flat")), "{:?}", p.notes);
+        assert!(p.notes.iter().any(|n| n.contains("20 s before and 20 s after")), "{:?}", p.notes);
+    }
+
+    #[test]
+    fn too_little_overlap_names_both_files_and_spans() {
+        let start = gpx::parse_time("2026-06-01T10:02:50Z").unwrap();
+        let l = log("time_s,speed_mps,battery_power_kw", |k| format!("{},10,5", start + k as f64), 100);
+        let e = with_track(&l, &track(true)).unwrap_err().to_string();
+        assert!(e.starts_with("log.csv + t.gpx:"), "{e}");
+        assert!(e.contains("2026-06-01T10:02:50Z") && e.contains("2026-06-01T10:03:20Z") && e.contains("share 30 s"), "{e}");
+    }
+
+    #[test]
+    fn a_log_in_local_time_is_told_so() {
+        let start = gpx::parse_time("2026-06-01T12:00:00Z").unwrap();
+        let l = log("time_s,speed_mps,battery_power_kw", |k| format!("{},10,5", start + k as f64), 200);
+        let e = with_track(&l, &track(true)).unwrap_err().to_string();
+        assert!(e.contains("share 0 s") && e.contains("+2.00 h from the track's") && e.contains("UTC offset"), "{e}");
+    }
+
+    #[test]
+    fn a_paired_trip_round_trips_through_its_csv() {
+        // 2 Hz with ISO 8601 stamps between the track's seconds, for 100 s.
+        let stamp = |k: usize| {
+            let t = 0.25 + 0.5 * k as f64;
+            format!("2026-06-01T10:{:02}:{:05.2}Z", (t / 60.0) as usize, t % 60.0)
+        };
+        let l = log("timestamp,battery_voltage_v,battery_current_a", |k| format!("{},350,{}", stamp(k), if k % 7 == 0 { -20.0 } else { 30.0 }), 200);
+        let p = with_track(&l, &track(true)).unwrap();
+        let text = p.to_csv(&p.notes);
+        let back = crate::io::measured::parse("back.csv", &text).unwrap();
+        assert_eq!(back.time_s, p.time_s);
+        assert_eq!(back.speed_mps, p.speed_mps);
+        assert_eq!(back.elevation_m, p.elevation_m);
+        let (a, b) = (back.battery_power_w.unwrap(), p.battery_power_w.unwrap());
+        assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-9 * y.abs().max(1.0)));
+        // What the pairing did is kept as `# note:` lines.
+        for n in &p.notes {
+            assert!(back.notes.contains(n), "{n} lost: {:?}", back.notes);
+        }
+    }
+}
