@@ -54,7 +54,7 @@ fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> Stri
 fn assert_finite(d: &ecoroute::diagnosis::Diagnosis) {
     let mut xs = vec![d.measured_kj, d.simulated_kj, d.gap_before_pct, d.gap_after_pct, d.duration_s, d.distance_m];
     for w in &d.where_ {
-        xs.extend([w.time_s, w.measured_kj, w.simulated_kj, w.residual_kj, w.gap_share_pct, w.residual_after_kj]);
+        xs.extend([w.time_s, w.measured_kj, w.simulated_kj, w.residual_kj, w.gap_share_pct, w.residual_after_kj, w.residual_after_heldout_kj]);
     }
     for e in &d.effects {
         xs.extend([e.explained_pct, e.heldout_gap_after_pct, e.fit_improvement_pct, e.cv_rmse_kj, e.score_rel]);
@@ -149,6 +149,12 @@ fn an_effect_put_into_the_model_is_found_with_its_magnitude() {
         let p = best.params.iter().find(|p| p.name == e.name()).unwrap();
         assert!((p.magnitude - x).abs() <= tol * x.abs(), "{id} {c} {}: fitted {} vs {x}", e.name(), p.magnitude);
         assert!(d.gap_after_pct.abs() < 0.25 * d.gap_before_pct.abs(), "{id} {c}: gap {} -> {}", d.gap_before_pct, d.gap_after_pct);
+        // Per regime too, on held-out data: each regime holding a tenth of the
+        // gap or more shrinks to a quarter or less.
+        let gap_kj = (d.measured_kj - d.simulated_kj).abs();
+        for r in d.where_.iter().filter(|r| r.group == "regime" && r.residual_kj.abs() > 0.1 * gap_kj) {
+            assert!(r.residual_after_heldout_kj.abs() <= 0.25 * r.residual_kj.abs(), "{id} {c} {}: {} kJ -> {} kJ held out", r.regime, r.residual_kj, r.residual_after_heldout_kj);
+        }
         assert_finite(&d);
     }
 }

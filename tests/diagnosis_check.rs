@@ -108,7 +108,7 @@ fn real_trips_never_give_nan_and_name_the_file_in_errors() {
     let Some(t) = tum("TripB26") else { return };
     let d = diagnosis::diagnose(&Adjusted::new(&i3()), &t, None).unwrap();
     let mut xs = vec![d.measured_kj, d.simulated_kj, d.gap_before_pct, d.gap_after_pct];
-    xs.extend(d.where_.iter().flat_map(|w| [w.residual_kj, w.gap_share_pct, w.residual_after_kj]));
+    xs.extend(d.where_.iter().flat_map(|w| [w.residual_kj, w.gap_share_pct, w.residual_after_kj, w.residual_after_heldout_kj]));
     xs.extend(d.effects.iter().flat_map(|e| e.params.iter().flat_map(|p| [p.magnitude, p.uncertainty]).chain([e.heldout_gap_after_pct, e.explained_pct])));
     xs.extend(d.windows.measured_kj.iter().chain(&d.windows.simulated_kj).chain(&d.windows.corrected_kj));
     assert!(xs.iter().all(|x| x.is_finite()), "non-finite figure");

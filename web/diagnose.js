@@ -375,11 +375,11 @@ export class DiagnosisView {
         el('td', { text: fix(r.simulated_kj, 0) }),
         el('td', { text: fix(r.residual_kj, 0) }),
         el('td', { text: pct(r.gap_share_pct) }),
-        el('td', { text: fix(r.residual_after_kj, 0) })));
+        el('td', { text: fix(r.residual_after_heldout_kj ?? r.residual_after_kj, 0) })));
     }
-    return el('div', {}, el('p', { class: 'muted small-text', text: 'Energies in kJ. The gap is measured − model; its share is of the whole trip’s gap; “gap after” is with the verdict’s correction.' }),
+    return el('div', {}, el('p', { class: 'muted small-text', text: 'Energies in kJ. The gap is measured − model; its share is of the whole trip’s gap; “gap after” is with the verdict’s correction, each stretch with the parameters fitted on the other folds (held-out).' }),
       el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'where' } },
-      el('thead', {}, el('tr', {}, ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after'].map((c) => el('th', { scope: 'col', text: c })))),
+      el('thead', {}, el('tr', {}, ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after (held-out)'].map((c) => el('th', { scope: 'col', text: c })))),
       body)));
   }
 

@@ -409,7 +409,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
             say!("   {}:", s.group);
             last = s.group.clone();
         }
-        say!("     {:<24} {:>7.0} s  measured {:>9.1} kJ  model {:>9.1} kJ  share {:>+7.1} %", s.regime, s.time_s, s.measured_kj, s.simulated_kj, s.gap_share_pct);
+        say!("     {:<24} {:>7.0} s  measured {:>9.1} kJ  model {:>9.1} kJ  share {:>+7.1} %  gap {:>+8.1} -> {:>+8.1} kJ held out", s.regime, s.time_s, s.measured_kj, s.simulated_kj, s.gap_share_pct, s.residual_kj, s.residual_after_heldout_kj);
     }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
     say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", d.gap_before_pct, d.gap_after_pct);

@@ -117,6 +117,10 @@ pub struct Share {
     pub gap_share_pct: f64,
     /// Residual with the verdict's effect added (parameters from all data), kJ.
     pub residual_after_kj: f64,
+    /// The same on held-out data: each step with the parameters fitted
+    /// without its window's fold, kJ (what the issue's "how far it shrinks,
+    /// per regime, on the held-out part" asks).
+    pub residual_after_heldout_kj: f64,
 }
 
 /// Per-window series for plots.
@@ -431,40 +435,40 @@ fn regime(s: &Step) -> &'static str {
 }
 
 /// Splits the residual by regime and along the trip.
-fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64]) -> Vec<Share> {
+fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64], sim_heldout: &[f64]) -> Vec<Share> {
     let total_d = trace.last().map_or(0.0, |s| s.distance_m).max(1e-9);
     type Key = (&'static str, String);
-    let mut acc: Vec<(Key, [f64; 4])> = Vec::new();
-    let mut add = |k: Key, dt: f64, m: f64, s: f64, a: f64| {
+    let mut acc: Vec<(Key, [f64; 5])> = Vec::new();
+    let mut add = |k: Key, x: [f64; 5]| {
         if let Some(e) = acc.iter_mut().find(|e| e.0 == k) {
-            e.1[0] += dt;
-            e.1[1] += m;
-            e.1[2] += s;
-            e.1[3] += a;
+            for (a, b) in e.1.iter_mut().zip(x) {
+                *a += b;
+            }
         } else {
-            acc.push((k, [dt, m, s, a]));
+            acc.push((k, x));
         }
     };
     for (i, st) in trace.iter().enumerate() {
         let m = trip.measured_between(st.time_s - st.dt_s, st.time_s);
-        let (s, a) = (sim[i], sim_after.get(i).copied().unwrap_or(sim[i]));
+        let s = sim[i];
+        let x = [st.dt_s, m, s, sim_after.get(i).copied().unwrap_or(s), sim_heldout.get(i).copied().unwrap_or(s)];
         let v = 0.5 * (st.speed_start_mps + st.speed_end_mps);
-        add(("regime", regime(st).into()), st.dt_s, m, s, a);
-        add(("speed", speed_band(v).into()), st.dt_s, m, s, a);
-        add(("acceleration", accel_band(st.accel_mps2).into()), st.dt_s, m, s, a);
-        add(("grade", grade_band(st.grade_pct).into()), st.dt_s, m, s, a);
+        add(("regime", regime(st).into()), x);
+        add(("speed", speed_band(v).into()), x);
+        add(("acceleration", accel_band(st.accel_mps2).into()), x);
+        add(("grade", grade_band(st.grade_pct).into()), x);
         if let Some(mode) = st.mode {
-            add(("mode", mode.name().into()), st.dt_s, m, s, a);
+            add(("mode", mode.name().into()), x);
         }
         let bin = ((st.distance_m / total_d * 10.0).ceil() as usize).clamp(1, 10);
         let (a_km, b_km) = ((bin - 1) as f64 * total_d / 10_000.0, bin as f64 * total_d / 10_000.0);
-        add(("distance", format!("{bin:02}: {a_km:.1}–{b_km:.1} km")), st.dt_s, m, s, a);
+        add(("distance", format!("{bin:02}: {a_km:.1}–{b_km:.1} km")), x);
     }
     let total_res: f64 = trace.iter().enumerate().map(|(i, st)| trip.measured_between(st.time_s - st.dt_s, st.time_s) - sim[i]).sum();
     let order = ["regime", "speed", "acceleration", "grade", "mode", "distance"];
     let mut out: Vec<Share> = acc
         .into_iter()
-        .map(|((g, r), [t, m, s, a])| Share {
+        .map(|((g, r), [t, m, s, a, h])| Share {
             group: g.into(),
             regime: r,
             time_s: t,
@@ -473,6 +477,7 @@ fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64]) -> Ve
             residual_kj: (m - s) / 1000.0,
             gap_share_pct: if total_res.abs() > 0.0 { 100.0 * (m - s) / total_res } else { 0.0 },
             residual_after_kj: (m - a) / 1000.0,
+            residual_after_heldout_kj: (m - h) / 1000.0,
         })
         .collect();
     out.sort_by(|a, b| {
@@ -481,6 +486,36 @@ fn shares(trip: &TripData, trace: &[Step], sim: &[f64], sim_after: &[f64]) -> Ve
         ga.cmp(&gb).then(a.regime.cmp(&b.regime))
     });
     out
+}
+
+/// The chosen model's step energies on held-out data: each step simulated
+/// with the parameters fitted without the fold of its window (one run per
+/// fold); `None` when nothing was chosen.
+fn heldout_steps(data: &TripData, adj: &Adjusted, trace: &[Step], sel: &Selection) -> Option<Vec<f64>> {
+    let c = &sel.ranked[sel.chosen?];
+    if c.fold_values.len() != data.n_folds() || data.fold.is_empty() {
+        return None;
+    }
+    let per_fold: Vec<Vec<f64>> = c
+        .fold_values
+        .iter()
+        .map(|vals| {
+            let eff: Vec<(EffectKind, f64)> = c.params.iter().map(|p| p.effect).zip(vals.iter().copied()).collect();
+            let a = adj.with(&eff);
+            data.step_energies(&a.vehicle, &a.post).1
+        })
+        .collect();
+    Some(
+        trace
+            .iter()
+            .enumerate()
+            .map(|(i, st)| {
+                let mid = st.time_s - 0.5 * st.dt_s;
+                let w = data.edges_s.partition_point(|&e| e <= mid).saturating_sub(1).min(data.fold.len() - 1);
+                per_fold[data.fold[w]].get(i).copied().unwrap_or(0.0)
+            })
+            .collect(),
+    )
 }
 
 /// Simulated fuel energy of a trip (bounds the cold-start penalty), kJ.
@@ -664,7 +699,8 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     let after = adj.with(&chosen);
     post = after.post.clone();
     let (_, e1) = data.step_energies(&after.vehicle, &post);
-    let where_ = shares(&data, &trace, &e0, &e1);
+    let e_heldout = heldout_steps(&data, adj, &trace, &sel).unwrap_or_else(|| e1.clone());
+    let where_ = shares(&data, &trace, &e0, &e1, &e_heldout);
     let end_distance_m = data.edges_s[1..].iter().map(|&t| {
         let i = trace.partition_point(|s| s.time_s < t);
         trace.get(i.min(trace.len().saturating_sub(1))).map_or(0.0, |s| s.distance_m)
