@@ -417,7 +417,8 @@ export class DiagnosisView {
       const v = d.validation;
       lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation' } },
         el('strong', { text: 'Validated on ' }), el('span', { class: 'file-name', text: v.trip }),
-        `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`));
+        `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`,
+        (v.by_regime || []).length ? ` By regime (kJ): ${v.by_regime.map((r) => `${r.regime} ${fix(r.residual_kj, 0)} → ${fix(r.residual_after_kj, 0)}`).join(', ')}.` : ''));
     }
     if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
     this.notes(box, d.notes || []);

@@ -143,6 +143,9 @@ pub struct Validation {
     pub corrected_kj: f64,
     pub gap_before_pct: f64,
     pub gap_after_pct: f64,
+    /// The second trip's gap by driving regime, before and with the effect
+    /// fitted on the first trip (all of this trip is held out).
+    pub by_regime: Vec<Share>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -722,7 +725,10 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let m2: f64 = d2.measured_j.iter().sum();
             let s_before: f64 = fit::evaluate(&wrapped, &adj.vehicle, &[]).iter().sum();
             let s_after: f64 = fit::evaluate(&wrapped, &adj.vehicle, &chosen).iter().sum();
-            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct: gap_pct(m2, s_before), gap_after_pct: gap_pct(m2, s_after) })
+            let (trace2, v0) = d2.step_energies(&adj.vehicle, &adj.post);
+            let (_, v1) = d2.step_energies(&after.vehicle, &after.post);
+            let by_regime = shares(&d2, &trace2, &v0, &v1, &v1).into_iter().filter(|s| s.group == "regime").collect();
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct: gap_pct(m2, s_before), gap_after_pct: gap_pct(m2, s_after), by_regime })
         }
         None => None,
     };

@@ -641,6 +641,7 @@ test('calibration and validation trips: shown, carried by the link, re-run when 
   assert.equal(await errorText(page), '');
   assert.match(await page.textContent('[data-testid=calibration]'), /Calibrated first on/);
   assert.match(await page.textContent('[data-testid=validation]'), /Validated on/);
+  assert.match(await page.textContent('[data-testid=validation]'), /By regime \(kJ\): .*cruise -?[\d,]+ → -?[\d,]+/);
   const url = await shareUrl(page);
   t.diagnostic(`link with the measured, calibration and validation trips: ${url.length} characters`);
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /calibration trip and the validation trip/);
