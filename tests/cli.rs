@@ -182,6 +182,12 @@ fn diagnose_pairs_a_log_with_its_gpx_track() {
     }
     let notes = paired["notes"].to_string();
     assert!(notes.contains("aligned by their clocks") && notes.contains("speed from the track"), "{notes}");
+    // `pair` writes the paired trip: one row per log sample, with what was done as notes.
+    let (code, csv, err) = ecoroute(&["pair", "--measured", pair[1], "--track", pair[3]]);
+    assert_eq!(code, 0, "{err}");
+    assert!(csv.contains("# note: speed from the track") && csv.contains("\ntime_s,speed_mps,elevation_m,ambient_c,battery_power_w\n"), "{}", &csv[..csv.len().min(600)]);
+    let rows = std::fs::read_to_string(root().join(pair[1])).unwrap().lines().filter(|l| !l.starts_with('#')).count() - 1;
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count() - 1, rows);
 }
 
 #[test]

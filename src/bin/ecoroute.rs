@@ -48,6 +48,8 @@ USAGE:
   the same trip (aligned by the log's absolute times, ISO 8601 or seconds
   since 1970, else from the track's start): the track gives the elevation,
   and the speed when the log has none.
+  ecoroute pair --measured LOG --track GPX
+                    writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
                  [--seed N]
   ecoroute diagnose-check [--quick] [--noise LEVEL] [--json]
@@ -172,6 +174,7 @@ fn run() -> Result<(), Failure> {
         "simulate" => cmd_simulate(&a),
         "rank" => cmd_rank(&a),
         "diagnose" => cmd_diagnose(&a),
+        "pair" => cmd_pair(&a),
         "diagnose-check" => cmd_diagnose_check(&a),
         "synth" => cmd_synth(&a),
         other => Err(Failure::Usage(format!("unknown command `{other}`"))),
@@ -422,6 +425,17 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     for n in &d.notes {
         say!("  note: {n}");
     }
+    Ok(())
+}
+
+/// Writes the measured-trip CSV a log + GPX track pair makes (what
+/// `diagnose --measured LOG --track GPX` diagnoses), to inspect or keep.
+fn cmd_pair(a: &Args) -> Result<(), Failure> {
+    let (Some(log), Some(_)) = (&a.measured, &a.track) else {
+        return Err(Failure::Usage("pair needs --measured LOG and --track GPX".into()));
+    };
+    let trip = read_measured(log, a.track.as_deref())?;
+    print!("{}", trip.to_csv(&trip.notes));
     Ok(())
 }
 

@@ -1178,32 +1178,32 @@ impl MeasuredTrip {
 
     /// The trip as measured-trip CSV text that [`parse`] reads back to the
     /// same samples: time from 0 (s), speed (m/s), grade (%) and elevation
-    /// (m) when present, ambient (°C), battery power (kW, positive =
-    /// discharge), fuel in its own kind (g/s, cm³/s or kW), SoC (%); numbers
+    /// (m) when present, ambient (°C), battery power (W, positive =
+    /// discharge), fuel in its own kind (g/s, cm³/s or W), SoC (%); numbers
     /// in their shortest exact form. The name and `notes` become `# name:`
     /// and `# note:` comments.
     pub fn to_csv(&self, notes: &[String]) -> String {
-        let mut cols: Vec<(&str, &[f64], f64)> = vec![("time_s", &self.time_s, 1.0), ("speed_mps", &self.speed_mps, 1.0)];
+        let mut cols: Vec<(&str, &[f64])> = vec![("time_s", &self.time_s), ("speed_mps", &self.speed_mps)];
         if let Some(g) = &self.grade_pct {
-            cols.push(("grade_pct", g, 1.0));
+            cols.push(("grade_pct", g));
         }
         if let Some(z) = &self.elevation_m {
-            cols.push(("elevation_m", z, 1.0));
+            cols.push(("elevation_m", z));
         }
         if let Some(a) = &self.ambient_c {
-            cols.push(("ambient_c", a, 1.0));
+            cols.push(("ambient_c", a));
         }
         if let Some(p) = &self.battery_power_w {
-            cols.push(("battery_power_kw", p, 1e-3));
+            cols.push(("battery_power_w", p));
         }
         match &self.fuel {
-            Some(FuelChannel::MassGps(v)) => cols.push(("fuel_rate_gps", v, 1.0)),
-            Some(FuelChannel::VolumeCcps(v)) => cols.push(("fuel_rate_ccps", v, 1.0)),
-            Some(FuelChannel::PowerW(v)) => cols.push(("fuel_power_kw", v, 1e-3)),
+            Some(FuelChannel::MassGps(v)) => cols.push(("fuel_rate_gps", v)),
+            Some(FuelChannel::VolumeCcps(v)) => cols.push(("fuel_rate_ccps", v)),
+            Some(FuelChannel::PowerW(v)) => cols.push(("fuel_power_w", v)),
             None => {}
         }
         if let Some(s) = &self.soc_pct {
-            cols.push(("soc_pct", s, 1.0));
+            cols.push(("soc_pct", s));
         }
         let one_line = |s: &str| s.replace(['\n', '\r'], " ");
         let mut out = format!("# name: {}\n", one_line(&self.name));
@@ -1213,12 +1213,13 @@ impl MeasuredTrip {
         out += &cols.iter().map(|c| c.0).collect::<Vec<_>>().join(",");
         out.push('\n');
         for k in 0..self.time_s.len() {
-            let row: Vec<String> = cols.iter().map(|(_, v, scale)| format!("{}", v.get(k).copied().unwrap_or(f64::NAN) * scale)).collect();
+            let row: Vec<String> = cols.iter().map(|(_, v)| format!("{}", v.get(k).copied().unwrap_or(f64::NAN))).collect();
             out += &row.join(",");
             out.push('\n');
         }
         out
     }
+
     /// The same trip resampled to a coarser uniform time step: output sample
     /// `i` is stamped `t0 + i·dt_s` and holds the time-weighted mean of each
     /// channel over `[t0 + i·dt_s, t0 + (i+1)·dt_s)`, each input sample holding

@@ -231,8 +231,7 @@ mod tests {
         assert_eq!(back.time_s, p.time_s);
         assert_eq!(back.speed_mps, p.speed_mps);
         assert_eq!(back.elevation_m, p.elevation_m);
-        let (a, b) = (back.battery_power_w.unwrap(), p.battery_power_w.unwrap());
-        assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-9 * y.abs().max(1.0)));
+        assert_eq!(back.battery_power_w, p.battery_power_w);
         // What the pairing did is kept as `# note:` lines.
         for n in &p.notes {
             assert!(back.notes.contains(n), "{n} lost: {:?}", back.notes);
