@@ -526,6 +526,7 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   await shot(page, '16-diagnosis-tie');
   assert.ok(tied.length >= 1, 'a candidate is marked as a tie');
   assert.match(reason, /hard to tell apart/);
+  assert.match(await page.textContent('[data-testid=verdict]'), /cannot tell it apart from/);
   for (const e of tied) assert.ok(reason.includes(e), `the tie ${e} is named in the reason`);
   // the injected tyres are either the verdict or marked as its tie
   assert.ok(verdict === 'rolling_resistance' || tied.includes('rolling_resistance'), `verdict ${verdict}, ties ${tied.join(', ')}`);
