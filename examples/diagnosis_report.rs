@@ -69,6 +69,8 @@ fn main() {
     writeln!(out, "| median magnitude error (identified) | {:.1} % | ≤ 20 % |", r.median_magnitude_error_pct).unwrap();
     writeln!(out, "| median held-out gap before → after | {:.2} % → {:.2} % | |", r.median_gap_before_pct, r.median_gap_after_pct).unwrap();
     writeln!(out, "| median ratio after / before | {:.3} | ≤ 0.333 |", r.median_gap_ratio).unwrap();
+    writeln!(out, "| identified among the {} trips whose effect exceeds their noise band | {:.1} % | (not a target) |", r.above_band_n, r.above_band_identification_pct).unwrap();
+    writeln!(out, "| the effect is the verdict or one of its ties | {:.1} % | (not a target) |", r.identified_or_tied_pct).unwrap();
     // Per vehicle and per effect.
     writeln!(out, "\n| vehicle | injected | trips | identified | median magnitude error | median gap before → after |\n|---|---|---|---|---|---|").unwrap();
     let mut keys: Vec<(String, String)> = r.cases.iter().map(|c| (c.vehicle.clone(), c.injected.clone())).collect();
