@@ -171,7 +171,9 @@ def main():
         w("| case | vehicle | nodes | median | min–max | ns per node |")
         w("|---|---|---:|---:|---:|---:|")
         for b in br.get("boundary", []):
-            w(f"| {b.get('case')} | {b.get('vehicle', '')} | {b.get('nodes', '')} | {b.get('median_ms', 0):.2f} ms | {b.get('min_ms', 0):.2f}–{b.get('max_ms', 0):.2f} ms | {b.get('ns_per_node') if b.get('ns_per_node') is None else round(b['ns_per_node'], 1)} |")
+            nodes = b.get('nodes') or '–'  # 0: not a route (the diagnosis case)
+            per_node = '–' if b.get('ns_per_node') is None else round(b['ns_per_node'], 1)
+            w(f"| {b.get('case')} | {b.get('vehicle', '')} | {nodes} | {b.get('median_ms', 0):.2f} ms | {b.get('min_ms', 0):.2f}–{b.get('max_ms', 0):.2f} ms | {per_node} |")
         w("")
         w("Page: " + "; ".join(f"{k} median {v.get('median_ms', 0):.1f} ms (n = {v.get('n')})" for k, v in br.get("page", {}).items() if isinstance(v, dict)) + ".")
         w("")

@@ -86,6 +86,12 @@ function serve(root) {
       res.end(BENCH_HTML);
       return true;
     }
+    if (p0 === '/__bench/trip.csv') {
+      // The diagnosis case's measured trip (the e2e heater fixture: i3, UDDS, 1 Hz).
+      res.writeHead(200, { 'content-type': 'text/csv', 'cache-control': 'no-store' });
+      res.end(await fsp.readFile(path.join(ROOT, 'tests/e2e/fixtures/i3-udds-heater-2500w.csv')));
+      return true;
+    }
     if (p0 === '/__bench/harness.js') {
       res.writeHead(200, { 'content-type': TYPES['.js'], 'cache-control': 'no-store' });
       res.end(await fsp.readFile(path.join(HERE, 'harness.js')));

@@ -4,7 +4,8 @@
 // routes, fixed seeds, fixed order.
 
 import init, * as raw from '/pkg/ecoroute.js';
-import { wrap, fetchPresets, checkPresets } from '/model.js';
+import initDiagnosis, * as rawDiagnosis from '/pkg-diagnose/ecoroute.js';
+import { wrap, wrapOnDemand, fetchPresets, checkPresets } from '/model.js';
 import { encode } from '/share.js';
 
 let eco = null; // the module as the page calls it (web/model.js)
@@ -79,6 +80,16 @@ export async function setup({ drawnTarget = 2000, longTarget = 100_000 } = {}) {
     const r = { name: long.route.name, nodes: long.route.nodes };
     const kept = eco.simplify_route(r, 1e9).nodes.length;
     add('simplify_route long, k=1e9 (input only)', '-', long.route.nodes.length, () => eco.simplify_route(r, 1e9), { notSimulated: true, out_nodes: kept });
+  }
+  {
+    // The diagnosis view's call on a 23-minute measured trip (the e2e heater fixture, 1 Hz):
+    // parse, prepare, every candidate and pair fitted by cross-validation (about 1,800 model runs).
+    await initDiagnosis();
+    const diag = wrapOnDemand(rawDiagnosis);
+    const trip = new Uint8Array(await (await fetch('/__bench/trip.csv')).arrayBuffer());
+    const dreq = { vehicle: eco.preset('i3-2014'), measured_file: 'i3-udds-heater-2500w.csv' };
+    const verdict = diag.diagnose(dreq, trip).diagnosis.verdict;
+    add('diagnose a 23-min i3 UDDS trip (1 Hz)', 'i3-2014', 0, () => diag.diagnose(dreq, trip), { diagnosis: true, verdict });
   }
   {
     const summaries = eco.evaluate(req('camaro-bev', bundled)).results.map((x) => x.summary);
