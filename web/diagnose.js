@@ -3,7 +3,7 @@
 // from the model's answer; this file converts units for display and adds up
 // the per-window energies to plot them cumulatively.
 
-import { el, clear, $, num, duration } from './dom.js';
+import { el, clear, $, num, duration, download } from './dom.js';
 import { lineChart } from './chart.js';
 
 const MAX_UPLOAD = 50 * 1024 * 1024;
@@ -423,12 +423,20 @@ export class DiagnosisView {
         (v.by_regime || []).length ? ` By regime (kJ): ${v.by_regime.map((r) => `${r.regime} ${fix(r.residual_kj, 0)} → ${fix(r.residual_after_kj, 0)}`).join(', ')}.` : ''));
     }
     if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
-    this.notes(box, d.notes || []);
+    this.notes(box, d);
   }
 
-  notes(box, notes) {
-    const all = [...notes, ...this.compactNotes];
+  notes(box, d) {
+    const all = [...(d.notes || []), ...this.compactNotes];
     if (all.length) add(box, el('h3', { text: 'Notes' }), el('ul', { class: 'diag-notes' }, all.map((n) => el('li', { text: n }))));
+    // Keep the result: the report is what `ecoroute diagnose --json` prints; the trip is the 1 Hz copy a link carries.
+    const base = (this.inputs.measured?.file || 'trip').split(' + ')[0].replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_');
+    const compact = this.compacts.measured;
+    add(box, el('p', { class: 'diag-downloads' },
+      el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-download-report' }, onclick: () => download(`${base}-diagnosis.json`, JSON.stringify(d, null, 2) + '\n') }, 'Download the report (JSON)'),
+      compact ? [' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-download-trip' }, onclick: async () => {
+        try { download(`${base}-1hz.csv`, await this.d.callDiagnosis('compact_trip_csv', compact), 'text/csv'); } catch (e) { this.d.showError(e.message); }
+      } }, 'Download the trip (1 Hz CSV)')] : null));
     add(box, el('p', { id: 'diag-link-info', class: 'muted small-text', dataset: { testid: 'diag-link-info' }, text: this.linkInfo }));
   }
 
@@ -452,7 +460,7 @@ export class DiagnosisView {
       body)));
     add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
       el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds} folds of the rows and scored on the rows left out.` }));
-    if (d.calibration) this.extras(box, d); else this.notes(box, d.notes || []);
+    if (d.calibration) this.extras(box, d); else this.notes(box, d);
   }
 }
 

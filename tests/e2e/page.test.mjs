@@ -499,6 +499,16 @@ test('a battery log and the GPX track of the same trip, chosen together, are dia
   assert.ok(watts.some((w) => w >= 2250 && w <= 2750), `the 2500 W heater among ${watts.join(', ')}`);
   assert.match(notes, /aligned by their clocks/);
   assert.match(notes, /speed from the track/);
+  // The report downloads as the CLI's --json prints it; the trip as its 1 Hz copy.
+  const [report] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=diag-download-report]')]);
+  const json = JSON.parse(fs.readFileSync(await report.path(), 'utf8'));
+  assert.equal(report.suggestedFilename(), 'i3-udds-heater-log-diagnosis.json');
+  assert.equal(json.verdict, 'accessory_power');
+  for (const k of ['measured_kj', 'simulated_kj', 'gap_before_pct', 'gap_after_pct', 'where', 'effects', 'verdict_ties', 'noise_band_pct']) assert.ok(k in json, `report key ${k}`);
+  const [trip] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=diag-download-trip]')]);
+  const csv = fs.readFileSync(await trip.path(), 'utf8');
+  assert.match(csv, /^# name: battery log paired with a phone track\ntime_s,speed_mps,grade_pct,battery_power_kw\n0,/);
+  assert.ok(csv.trim().split('\n').length > 1300, `${csv.split('\n').length} lines`);
   // The link carries the paired trip's 1 Hz copy: a fresh page gets the same verdict.
   const link = await shareUrl(page);
   await ctx.close();
