@@ -35,12 +35,24 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     let both = format!("{} + {}", log.file, track.file);
     let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
     let mut notes = Vec::new();
-    let origin = match log.time_origin_s {
-        Some(o) => {
+    let by_clock = log.time_origin_s.unwrap_or(a);
+    // A log with its own speed can be placed by matching it to the track's.
+    let matched = if log.speed_mps.is_empty() { None } else { speed_offset(log, track, by_clock) };
+    let origin = match (matched, log.time_origin_s) {
+        (Some((o, rms)), clock) => {
+            let ahead = by_clock - o;
+            let what = match clock {
+                Some(_) => format!("its clock is {:.0} s {} the track's", ahead.abs(), if ahead > 0.0 { "ahead of" } else { "behind" }),
+                None => "its times are relative".to_string(),
+            };
+            notes.push(format!("{} placed on {} by matching its speed to the track's ({what}; speeds then differ by {rms:.2} m/s rms); the log starts {}", log.file, track.file, format_time(o)));
+            o
+        }
+        (None, Some(o)) => {
             notes.push(format!("{} and {} aligned by their clocks (the log starts {})", log.file, track.file, format_time(o)));
             o
         }
-        None => {
+        (None, None) => {
             notes.push(format!("{} has relative times: taken to start with the first timed point of {} ({}); give the log absolute times (ISO 8601 or seconds since 1970) to align by the clock", log.file, track.file, format_time(a)));
             a
         }
@@ -84,14 +96,7 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     out.time_origin_s = Some(origin + before);
     out.columns = log.columns.clone();
     if log.speed_mps.is_empty() {
-        let d = |t: f64| interp_clamped(&track.time_s, &track.distance_m, t);
-        out.speed_mps = epoch
-            .iter()
-            .map(|&t| {
-                let (lo, hi) = ((t - SPEED_HALF_WINDOW_S).max(a), (t + SPEED_HALF_WINDOW_S).min(b));
-                if hi > lo { ((d(hi) - d(lo)) / (hi - lo)).max(0.0) } else { 0.0 }
-            })
-            .collect();
+        out.speed_mps = epoch.iter().map(|&t| track_speed(track, t)).collect();
         out.columns.push(Column { header: format!("{}: positions", track.file), quantity: "speed".into(), unit: "m/s".into() });
         notes.push(format!("speed from the track's positions ({} s differences): GPS speed, noisier than a wheel speed", 2.0 * SPEED_HALF_WINDOW_S));
     } else {
@@ -132,6 +137,66 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     notes.extend(log.notes.iter().cloned());
     out.notes = notes;
     Ok(out)
+}
+
+/// The track's speed at `t`: its distance differenced over
+/// ±[`SPEED_HALF_WINDOW_S`] (one-sided at its ends), m/s.
+fn track_speed(track: &TimedTrack, t: f64) -> f64 {
+    let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
+    let d = |t: f64| interp_clamped(&track.time_s, &track.distance_m, t);
+    let (lo, hi) = ((t - SPEED_HALF_WINDOW_S).max(a), (t + SPEED_HALF_WINDOW_S).min(b));
+    if hi > lo { ((d(hi) - d(lo)) / (hi - lo)).max(0.0) } else { 0.0 }
+}
+
+/// Offsets searched around the clock's (or the track's start), s.
+pub const OFFSET_SEARCH_S: f64 = 600.0;
+
+/// Where the log (with its own speed) fits the track best: the log's start
+/// time, searched in whole seconds within ±[`OFFSET_SEARCH_S`] of `around`,
+/// by the mean squared difference of the two speeds (1 Hz) over at least
+/// [`MIN_OVERLAP_S`] of overlap. Taken only when it clearly beats `around`
+/// (less than half its mean squared difference) and the speed varies
+/// enough to tell (a steady cruise matches anywhere); with the rms speed
+/// difference there.
+fn speed_offset(log: &MeasuredTrip, track: &TimedTrack, around: f64) -> Option<(f64, f64)> {
+    let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
+    let v_track: Vec<f64> = (0..=((b - a).floor() as usize)).map(|k| track_speed(track, a + k as f64)).collect();
+    let t_log = log.time_s[log.time_s.len() - 1];
+    let v_log: Vec<f64> = (0..=(t_log.floor() as usize)).map(|k| interp_clamped(&log.time_s, &log.speed_mps, k as f64)).collect();
+    let mean = v_log.iter().sum::<f64>() / v_log.len() as f64;
+    let var = v_log.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / v_log.len() as f64;
+    if var < 1.0 {
+        return None; // under 1 m/s of spread: nothing to match
+    }
+    // Mean squared difference with the log starting at a + j seconds, and the overlap.
+    let msd = |j: i64| -> Option<f64> {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for (k, v) in v_log.iter().enumerate() {
+            let i = j + k as i64;
+            if i >= 0 && (i as usize) < v_track.len() {
+                sum += (v - v_track[i as usize]).powi(2);
+                n += 1;
+            }
+        }
+        (n as f64 >= MIN_OVERLAP_S).then(|| sum / n as f64)
+    };
+    let j0 = (around - a).round() as i64;
+    let reach = OFFSET_SEARCH_S as i64;
+    let (mut best_j, mut best) = (j0, f64::INFINITY);
+    for j in j0 - reach..=j0 + reach {
+        if let Some(m) = msd(j) {
+            if m < best {
+                best = m;
+                best_j = j;
+            }
+        }
+    }
+    let at_clock = msd(j0).unwrap_or(f64::INFINITY);
+    if best_j != j0 && best.is_finite() && best < 0.5 * at_clock {
+        Some((a + best_j as f64 + (around - a - j0 as f64), best.sqrt()))
+    } else {
+        None
+    }
 }
 
 /// [`with_track`] from the two files' contents.
@@ -207,6 +272,40 @@ mod tests {
         let e = with_track(&l, &track(true)).unwrap_err().to_string();
         assert!(e.starts_with("log.csv + t.gpx:"), "{e}");
         assert!(e.contains("2026-06-01T10:02:50Z") && e.contains("2026-06-01T10:03:20Z") && e.contains("share 30 s"), "{e}");
+    }
+
+    #[test]
+    fn a_log_with_its_own_speed_is_placed_by_matching_it() {
+        // A track that stops and goes: 0–50 s standing, 50–150 s at 10 m/s, then standing.
+        let mut g = String::from("<gpx><trk><trkseg>\n");
+        let mut x = 0.0;
+        for k in 0..=200 {
+            if (50..150).contains(&k) {
+                x += 10.0;
+            }
+            let lon = x / (gpx::EARTH_RADIUS_M * std::f64::consts::PI / 180.0);
+            g += &format!("<trkpt lat=\"0\" lon=\"{lon:.9}\"><time>2026-06-01T10:{:02}:{:02}Z</time></trkpt>\n", k / 60, k % 60);
+        }
+        g += "</trkseg></trk></gpx>\n";
+        let t = gpx::timed_track("stop-go.gpx", &g).unwrap();
+        // The logger's clock is 37 s ahead: its speed rises at "10:01:27".
+        let start = gpx::parse_time("2026-06-01T10:00:37Z").unwrap();
+        let v = |k: usize| if (50..150).contains(&k) { 10.0 } else { 0.0 };
+        let l = log("time_s,speed_mps,battery_power_kw", |k| format!("{},{},5", start + k as f64, v(k)), 180);
+        // Within a second: 1 Hz samples, and the track's speed is a ±1 s difference (a step
+        // in speed is two samples wide there), so a half-second shift can tie.
+        let near = |p: &MeasuredTrip, at: &str| (p.time_origin_s.unwrap() - gpx::parse_time(at).unwrap()).abs() <= 1.0;
+        let p = with_track(&l, &t).unwrap();
+        assert!(near(&p, "2026-06-01T10:00:00Z"), "{:?}", p.notes);
+        assert!(p.notes.iter().any(|n| n.contains("by matching its speed") && (n.contains("37 s ahead of") || n.contains("36 s ahead of") || n.contains("38 s ahead of"))), "{:?}", p.notes);
+        // Relative times are matched too.
+        let l = log("time_s,speed_mps,battery_power_kw", |k| format!("{},{},5", k, v(k + 20)), 150);
+        let p = with_track(&l, &t).unwrap();
+        assert!(near(&p, "2026-06-01T10:00:20Z"), "{:?}", p.notes);
+        // A steady log cannot be matched: the clock stands.
+        let l = log("time_s,speed_mps,battery_power_kw", |k| format!("{},10,5", start + k as f64), 100);
+        let p = with_track(&l, &t).unwrap();
+        assert!(p.notes.iter().any(|n| n.contains("aligned by their clocks")), "{:?}", p.notes);
     }
 
     #[test]
