@@ -166,12 +166,13 @@ fn the_json_report_has_the_documented_keys() {
     let trip = measured::parse("model-trip.csv", &csv).unwrap();
     let d = diagnose(&Adjusted::new(&v), &trip, Some(&trip)).unwrap();
     let j: serde_json::Value = serde_json::to_value(&d).unwrap();
-    for k in ["measured_kj", "simulated_kj", "gap_before_pct", "gap_after_pct", "verdict", "where", "effects"] {
+    for k in ["measured_kj", "simulated_kj", "gap_before_pct", "gap_after_pct", "verdict", "where", "effects", "verdict_ties", "noise_band_pct"] {
         assert!(j.get(k).is_some(), "missing {k}");
     }
     for w in j["where"].as_array().unwrap() {
-        assert!(w.get("regime").is_some() && w.get("gap_share_pct").is_some());
+        assert!(w.get("regime").is_some() && w.get("gap_share_pct").is_some() && w.get("residual_after_heldout_kj").is_some());
     }
+    assert!(j["validation"]["by_regime"].as_array().is_some_and(|r| !r.is_empty()), "validation.by_regime");
     for e in j["effects"].as_array().unwrap() {
         for k in ["name", "magnitude", "unit", "explained_pct", "heldout_gap_after_pct"] {
             assert!(e.get(k).is_some(), "effect missing {k}");
