@@ -46,8 +46,9 @@ USAGE:
   component measurement: CSV `route,quantity,measured` (kWh per Appendix A row,
   routes as files relative to it). --track pairs the log with a GPX track of
   the same trip (aligned by the log's absolute times, ISO 8601 or seconds
-  since 1970, else from the track's start): the track gives the elevation,
-  and the speed when the log has none.
+  since 1970, or by matching the log's own speed to the track's, else from
+  the track's start): the track gives the elevation, and the speed when the
+  log has none.
   ecoroute pair --measured LOG --track GPX
                     writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
@@ -338,11 +339,18 @@ fn cmd_rank(a: &Args) -> Result<(), Failure> {
 /// A measured file as text: UTF-8, or Latin-1 (as the TU Munich logs are);
 /// with a GPX track of the same trip, the pair (`ecoroute::io::track`).
 fn read_measured(path: &str, track: Option<&str>) -> Result<MeasuredTrip, Failure> {
-    let read = |p: &str| std::fs::read(p).map_err(|e| Failure::from(Error::input(p, format!("cannot read file: {e}"))));
-    let bytes = read(path)?;
+    measured_from(path, &read_file(path)?, track)
+}
+
+fn read_file(path: &str) -> Result<Vec<u8>, Failure> {
+    std::fs::read(path).map_err(|e| Failure::from(Error::input(path, format!("cannot read file: {e}"))))
+}
+
+/// [`read_measured`] with the log's bytes already read.
+fn measured_from(path: &str, bytes: &[u8], track: Option<&str>) -> Result<MeasuredTrip, Failure> {
     match track {
-        Some(t) => Ok(ecoroute::io::track::pair_files(path, &bytes, t, &read(t)?)?),
-        None => Ok(measured::parse_bytes(path, &bytes)?),
+        Some(t) => Ok(ecoroute::io::track::pair_files(path, bytes, t, &read_file(t)?)?),
+        None => Ok(measured::parse_bytes(path, bytes)?),
     }
 }
 
@@ -361,10 +369,8 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         adj = cal_adj;
         calibration = Some(cal);
     }
-    let text = {
-        let bytes = std::fs::read(path).map_err(|e| Error::input(path, format!("cannot read file: {e}")))?;
-        measured::text_from_bytes(&bytes).0
-    };
+    let bytes = read_file(path)?;
+    let text = measured::text_from_bytes(&bytes).0;
     if a.track.is_none() && table::looks_like_table(&text) {
         let dir = std::path::Path::new(path).parent().map(|d| d.to_path_buf()).unwrap_or_default();
         let mut resolve = |name: &str| -> ecoroute::Result<Route> {
@@ -388,10 +394,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let trip = match &a.track {
-        Some(_) => read_measured(path, a.track.as_deref())?,
-        None => measured::parse(path, &text)?,
-    };
+    let trip = measured_from(path, &bytes, a.track.as_deref())?;
     let other = a.validate.as_deref().map(|p| read_measured(p, a.validate_track.as_deref())).transpose()?;
     let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
     d.calibration = calibration;

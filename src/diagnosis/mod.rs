@@ -721,12 +721,13 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let mut d2 = TripData::new(other, &adj.vehicle)?;
             d2.discrepancy = adj.discrepancy.clone();
             d2.drift = adj.drift;
-            let wrapped = WithFixed { inner: &d2, post: adj.post.clone() };
             let m2: f64 = d2.measured_j.iter().sum();
-            let s_before: f64 = fit::evaluate(&wrapped, &adj.vehicle, &[]).iter().sum();
-            let s_after: f64 = fit::evaluate(&wrapped, &adj.vehicle, &chosen).iter().sum();
+            // One run before and one with the effect: the totals (over the
+            // windows, as every fit counts them) and the regimes from them.
             let (trace2, v0) = d2.step_energies(&adj.vehicle, &adj.post);
             let (_, v1) = d2.step_energies(&after.vehicle, &after.post);
+            let s_before: f64 = d2.windows_from_steps(&trace2, &v0).iter().sum();
+            let s_after: f64 = d2.windows_from_steps(&trace2, &v1).iter().sum();
             let by_regime = shares(&d2, &trace2, &v0, &v1, &v1).into_iter().filter(|s| s.group == "regime").collect();
             Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct: gap_pct(m2, s_before), gap_after_pct: gap_pct(m2, s_after), by_regime })
         }

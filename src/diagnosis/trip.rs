@@ -230,22 +230,7 @@ pub fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Linear interpolation of a monotone-time series (clamped at the ends).
-pub fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
-    if t.is_empty() {
-        return 0.0;
-    }
-    if x <= t[0] {
-        return y[0];
-    }
-    let n = t.len();
-    if x >= t[n - 1] {
-        return y[n - 1];
-    }
-    let i = t.partition_point(|&v| v <= x);
-    let (t0, t1) = (t[i - 1], t[i]);
-    y[i - 1] + (y[i] - y[i - 1]) * (x - t0) / (t1 - t0)
-}
+pub use crate::io::interp;
 
 /// Centred means of `y` at whole seconds (a 10 Hz log becomes 1 Hz).
 fn to_1hz(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {

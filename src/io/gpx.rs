@@ -471,26 +471,9 @@ pub fn timed_track(file: &str, text: &str) -> Result<TimedTrack> {
         if known.len() < ele.len() {
             notes.push(format!("{file}: {} of {} points have no elevation: interpolated over time", ele.len() - known.len(), ele.len()));
         }
-        Some(time_s.iter().map(|&t| interp_clamped(&tk, &zk, t)).collect())
+        Some(time_s.iter().map(|&t| super::interp(&tk, &zk, t)).collect())
     };
     Ok(TimedTrack { file: file.to_string(), time_s, distance_m, elevation_m, notes })
-}
-
-/// Linear interpolation in increasing `x`, held at the ends.
-pub(crate) fn interp_clamped(x: &[f64], y: &[f64], at: f64) -> f64 {
-    let n = x.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if at <= x[0] {
-        return y[0];
-    }
-    if at >= x[n - 1] {
-        return y[n - 1];
-    }
-    let j = x.partition_point(|&v| v <= at).clamp(1, n - 1);
-    let (x0, x1) = (x[j - 1], x[j]);
-    y[j - 1] + (y[j] - y[j - 1]) * (at - x0) / (x1 - x0)
 }
 
 /// Great-circle distance, m (haversine on a sphere of [`EARTH_RADIUS_M`]).

@@ -742,20 +742,15 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
                         s.values.push(f64::NAN);
                         continue;
                     }
-                    if s.q == Q::Time {
-                        // An ISO 8601 time stamp (as loggers and GPX write them): seconds since 1970.
-                        if let Some(t) = number(cell, comma_ok).is_none().then(|| crate::io::gpx::parse_time(unquote(cell).trim())).flatten() {
-                            iso_times += 1;
-                            s.values.push(t);
-                            continue;
-                        }
-                    }
-                    let (v, comma) = number(cell, comma_ok).ok_or_else(|| {
+                    // A time cell may also be an ISO 8601 stamp (as loggers and GPX write them): seconds since 1970.
+                    let iso = || (s.q == Q::Time).then(|| crate::io::gpx::parse_time(unquote(cell).trim())).flatten();
+                    let Some((v, comma, is_iso)) = number(cell, comma_ok).map(|(v, c)| (v * s.conv.scale + s.conv.offset, c, false)).or_else(|| iso().map(|t| (t, false, true))) else {
                         let expected = if s.q == Q::Time { "a number or an ISO 8601 time (YYYY-MM-DDTHH:MM:SS[.fff][Z|±HH:MM])" } else { "a number" };
-                        Error::line(file, line_no, format!("column `{}`: expected {expected}, got {:?}", headers[s.index], shown(&unquote(cell))))
-                    })?;
+                        return Err(Error::line(file, line_no, format!("column `{}`: expected {expected}, got {:?}", headers[s.index], shown(&unquote(cell)))));
+                    };
                     had_comma |= comma;
-                    s.values.push(v * s.conv.scale + s.conv.offset);
+                    iso_times += usize::from(is_iso);
+                    s.values.push(v);
                 }
                 if had_comma {
                     comma_rows += 1;

@@ -7,6 +7,24 @@ pub mod route_csv;
 pub mod route_json;
 pub mod track;
 
+/// Linear interpolation of samples `y` at increasing `t`, held at the ends
+/// (0 for no samples). Measured trips, tracks and the diagnosis share it.
+pub fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
+    if t.is_empty() {
+        return 0.0;
+    }
+    if x <= t[0] {
+        return y[0];
+    }
+    let n = t.len();
+    if x >= t[n - 1] {
+        return y[n - 1];
+    }
+    let i = t.partition_point(|&v| v <= x);
+    let (t0, t1) = (t[i - 1], t[i]);
+    y[i - 1] + (y[i] - y[i - 1]) * (x - t0) / (t1 - t0)
+}
+
 /// A route name from a file path when the file names none: the file name
 /// without its directory and without `.ext` (any case), e.g. `udds`.
 pub fn route_name_from_file(file: &str, ext: &str) -> String {

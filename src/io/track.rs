@@ -18,7 +18,8 @@
 //!   it over distance as for any logged elevation).
 
 use crate::error::{Error, Result};
-use crate::io::gpx::{self, format_time, interp_clamped, TimedTrack};
+use crate::io::gpx::{self, format_time, TimedTrack};
+use crate::io::interp;
 use crate::io::measured::{self, Column, FuelChannel, MeasuredTrip};
 
 /// Least time the log and the track must share, s.
@@ -94,7 +95,6 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     out.file = both;
     out.time_s = (first..=last).map(|k| log.time_s[k] - before).collect();
     out.time_origin_s = Some(origin + before);
-    out.columns = log.columns.clone();
     if log.speed_mps.is_empty() {
         out.speed_mps = epoch.iter().map(|&t| track_speed(track, t)).collect();
         out.columns.push(Column { header: format!("{}: positions", track.file), quantity: "speed".into(), unit: "m/s".into() });
@@ -106,7 +106,7 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     if log.grade_pct.is_none() && log.elevation_m.is_none() {
         match &track.elevation_m {
             Some(z) => {
-                out.elevation_m = Some(epoch.iter().map(|&t| interp_clamped(&track.time_s, z, t)).collect());
+                out.elevation_m = Some(epoch.iter().map(|&t| interp(&track.time_s, z, t)).collect());
                 out.columns.push(Column { header: format!("{}: <ele>", track.file), quantity: "elevation".into(), unit: "m".into() });
             }
             None => notes.push(format!("{} has no elevation and the log no grade: the trip is taken as flat", track.file)),
@@ -143,7 +143,7 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
 /// ±[`SPEED_HALF_WINDOW_S`] (one-sided at its ends), m/s.
 fn track_speed(track: &TimedTrack, t: f64) -> f64 {
     let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
-    let d = |t: f64| interp_clamped(&track.time_s, &track.distance_m, t);
+    let d = |t: f64| interp(&track.time_s, &track.distance_m, t);
     let (lo, hi) = ((t - SPEED_HALF_WINDOW_S).max(a), (t + SPEED_HALF_WINDOW_S).min(b));
     if hi > lo { ((d(hi) - d(lo)) / (hi - lo)).max(0.0) } else { 0.0 }
 }
@@ -162,7 +162,7 @@ fn speed_offset(log: &MeasuredTrip, track: &TimedTrack, around: f64) -> Option<(
     let (a, b) = (track.time_s[0], track.time_s[track.time_s.len() - 1]);
     let v_track: Vec<f64> = (0..=((b - a).floor() as usize)).map(|k| track_speed(track, a + k as f64)).collect();
     let t_log = log.time_s[log.time_s.len() - 1];
-    let v_log: Vec<f64> = (0..=(t_log.floor() as usize)).map(|k| interp_clamped(&log.time_s, &log.speed_mps, k as f64)).collect();
+    let v_log: Vec<f64> = (0..=(t_log.floor() as usize)).map(|k| interp(&log.time_s, &log.speed_mps, k as f64)).collect();
     let mean = v_log.iter().sum::<f64>() / v_log.len() as f64;
     let var = v_log.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / v_log.len() as f64;
     if var < 1.0 {
@@ -170,15 +170,11 @@ fn speed_offset(log: &MeasuredTrip, track: &TimedTrack, around: f64) -> Option<(
     }
     // Mean squared difference with the log starting at a + j seconds, and the overlap.
     let msd = |j: i64| -> Option<f64> {
-        let (mut sum, mut n) = (0.0, 0usize);
-        for (k, v) in v_log.iter().enumerate() {
-            let i = j + k as i64;
-            if i >= 0 && (i as usize) < v_track.len() {
-                sum += (v - v_track[i as usize]).powi(2);
-                n += 1;
-            }
-        }
-        (n as f64 >= MIN_OVERLAP_S).then(|| sum / n as f64)
+        // Log sample k meets track sample j + k.
+        let (k0, i0) = if j < 0 { ((-j) as usize, 0) } else { (0, j as usize) };
+        let pairs = v_log.get(k0..).unwrap_or(&[]).iter().zip(v_track.get(i0..).unwrap_or(&[]));
+        let n = pairs.len();
+        (n as f64 >= MIN_OVERLAP_S).then(|| pairs.map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n as f64)
     };
     let j0 = (around - a).round() as i64;
     let reach = OFFSET_SEARCH_S as i64;
@@ -212,17 +208,23 @@ mod tests {
     use super::*;
     use crate::io::measured::parse_log_bytes;
 
-    /// 200 s east along the equator at 10 m/s, one point a second, climbing
-    /// 0.1 m a second, from 2026-06-01T10:00:00Z.
-    fn track(with_ele: bool) -> TimedTrack {
+    /// A 200 s track east along the equator from 2026-06-01T10:00:00Z, one
+    /// point a second: at `x_m(k)` metres at second k, with elevation
+    /// `z_m(k)` when given.
+    fn equator_track(file: &str, x_m: impl Fn(usize) -> f64, z_m: Option<fn(usize) -> f64>) -> TimedTrack {
         let mut g = String::from("<gpx version=\"1.1\"><trk><trkseg>\n");
         for k in 0..=200 {
-            let lon = (10.0 * k as f64) / (gpx::EARTH_RADIUS_M * std::f64::consts::PI / 180.0);
-            let ele = if with_ele { format!("<ele>{}</ele>", 100.0 + 0.1 * k as f64) } else { String::new() };
+            let lon = x_m(k) / (gpx::EARTH_RADIUS_M * std::f64::consts::PI / 180.0);
+            let ele = z_m.map_or(String::new(), |z| format!("<ele>{}</ele>", z(k)));
             g += &format!("<trkpt lat=\"0\" lon=\"{lon:.9}\">{ele}<time>2026-06-01T10:{:02}:{:02}Z</time></trkpt>\n", k / 60, k % 60);
         }
         g += "</trkseg></trk></gpx>\n";
-        gpx::timed_track("t.gpx", &g).unwrap()
+        gpx::timed_track(file, &g).unwrap()
+    }
+
+    /// At 10 m/s throughout, climbing 0.1 m a second when `with_ele`.
+    fn track(with_ele: bool) -> TimedTrack {
+        equator_track("t.gpx", |k| 10.0 * k as f64, with_ele.then_some((|k| 100.0 + 0.1 * k as f64) as fn(usize) -> f64))
     }
 
     fn log(header: &str, rows: impl Fn(usize) -> String, n: usize) -> MeasuredTrip {
@@ -277,17 +279,7 @@ mod tests {
     #[test]
     fn a_log_with_its_own_speed_is_placed_by_matching_it() {
         // A track that stops and goes: 0–50 s standing, 50–150 s at 10 m/s, then standing.
-        let mut g = String::from("<gpx><trk><trkseg>\n");
-        let mut x = 0.0;
-        for k in 0..=200 {
-            if (50..150).contains(&k) {
-                x += 10.0;
-            }
-            let lon = x / (gpx::EARTH_RADIUS_M * std::f64::consts::PI / 180.0);
-            g += &format!("<trkpt lat=\"0\" lon=\"{lon:.9}\"><time>2026-06-01T10:{:02}:{:02}Z</time></trkpt>\n", k / 60, k % 60);
-        }
-        g += "</trkseg></trk></gpx>\n";
-        let t = gpx::timed_track("stop-go.gpx", &g).unwrap();
+        let t = equator_track("stop-go.gpx", |k| 10.0 * (k.clamp(49, 149) - 49) as f64, None);
         // The logger's clock is 37 s ahead: its speed rises at "10:01:27".
         let start = gpx::parse_time("2026-06-01T10:00:37Z").unwrap();
         let v = |k: usize| if (50..150).contains(&k) { 10.0 } else { 0.0 };
