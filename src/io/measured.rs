@@ -35,7 +35,7 @@
 //!   column, is kept exactly when the trip spans a whole number of `dt_s`.
 
 use crate::error::{show, Error, Result};
-use crate::units::{L_PER_GAL, MPS_PER_KPH, MPS_PER_MPH};
+use crate::units::{L_PER_GAL, MPS_PER_KPH, MPS_PER_MPH, N_PER_LBF};
 
 /// Most data rows accepted.
 pub const MAX_ROWS: usize = 5_000_000;
@@ -58,6 +58,7 @@ const MAX_COMMENT_NOTES: usize = 50;
 
 /// 1 ft in m (exact).
 const M_PER_FT: f64 = 0.3048;
+const NM_PER_LBF_FT: f64 = N_PER_LBF * M_PER_FT;
 /// s per h.
 const S_PER_H: f64 = 3600.0;
 /// cm³ per litre.
@@ -130,6 +131,10 @@ pub struct MeasuredTrip {
     pub battery_power_w: Option<Vec<f64>>,
     pub fuel: Option<FuelChannel>,
     pub soc_pct: Option<Vec<f64>>,
+    /// Traction motor torque, N·m, positive = driving (a BEV's): with the
+    /// speed it gives the power at the motor shaft, where the diagnosis
+    /// splits the gap into the road's side and the powertrain's.
+    pub motor_torque_nm: Option<Vec<f64>>,
     /// Which headers were used, and as what.
     pub columns: Vec<Column>,
     /// Headers present but not used.
@@ -183,9 +188,10 @@ enum Q {
     BatteryCurrent,
     Fuel,
     Soc,
+    MotorTorque,
 }
 
-const ALL_Q: [Q; 10] = [Q::Time, Q::Speed, Q::Grade, Q::Elevation, Q::Ambient, Q::BatteryPower, Q::BatteryVoltage, Q::BatteryCurrent, Q::Fuel, Q::Soc];
+const ALL_Q: [Q; 11] = [Q::Time, Q::Speed, Q::Grade, Q::Elevation, Q::Ambient, Q::BatteryPower, Q::BatteryVoltage, Q::BatteryCurrent, Q::Fuel, Q::Soc, Q::MotorTorque];
 
 impl Q {
     fn name(self) -> &'static str {
@@ -200,6 +206,7 @@ impl Q {
             Q::BatteryCurrent => "battery_current",
             Q::Fuel => "fuel",
             Q::Soc => "soc",
+            Q::MotorTorque => "motor_torque",
         }
     }
     /// The accepted units, for messages.
@@ -214,6 +221,7 @@ impl Q {
             Q::BatteryVoltage => "V",
             Q::BatteryCurrent => "A",
             Q::Fuel => "g/s, kg/h (mass), cm³/s, ml/s, l/h, gal/h (volume), W or kW (fuel power)",
+            Q::MotorTorque => "N·m or lbf·ft",
         }
     }
 }
@@ -270,6 +278,8 @@ fn conv_for(q: Q, key: &str) -> Option<Conv> {
         (Q::Fuel, "gal/h" | "gph") => fuel(FuelKind::Volume, L_PER_GAL * CM3_PER_L / S_PER_H, "gal/h"),
         (Q::Fuel, "w") => fuel(FuelKind::Power, 1.0, "W"),
         (Q::Fuel, "kw") => fuel(FuelKind::Power, 1e3, "kW"),
+        (Q::MotorTorque, "nm") => lin(1.0, "N·m"),
+        (Q::MotorTorque, "lbft" | "ftlb" | "ftlbf" | "lbfft") => lin(NM_PER_LBF_FT, "lbf·ft"),
         _ => return None,
     })
 }
@@ -286,6 +296,7 @@ fn default_conv(q: Q) -> Option<(Conv, bool)> {
         Q::BatteryVoltage => (lin(1.0, "V"), false),
         Q::BatteryCurrent => (lin(1.0, "A"), false),
         Q::Soc => (lin(1.0, "%"), false),
+        Q::MotorTorque => (lin(1.0, "N·m"), true),
         Q::BatteryPower | Q::Fuel => return None,
     })
 }
@@ -338,6 +349,9 @@ const BATT_EXTRA: &[&str] = &["hv", "dc", "terminal", "total", "net", "output", 
 const BATT_POWER: &[&str] = &["power", "pwr", "p"];
 const BATT_VOLT: &[&str] = &["voltage", "volt", "volts", "u"];
 const BATT_CURR: &[&str] = &["current", "curr", "amps", "amp", "i"];
+const MOTOR_CORE: &[&str] = &["motor", "mot", "em", "emachine", "edrive"];
+const MOTOR_EXTRA: &[&str] = &["traction", "drive", "electric", "elec", "e", "rear", "front", "shaft", "output", "out", "mech", "mechanical"];
+const TORQUE_WORDS: &[&str] = &["torque", "trq", "tq"];
 const FUEL_CORE: &[&str] = &["fuel"];
 const FUEL_EXTRA: &[&str] = &[
     "rate", "flow", "flowrate", "consumption", "cons", "eng", "engine", "direct", "di", "port", "pfi", "total", "mass", "volume", "vol", "volumetric",
@@ -346,7 +360,7 @@ const FUEL_EXTRA: &[&str] = &[
 
 const VOCAB: &[&[&str]] = &[
     COMMON, TIME_CORE, TIME_EXTRA, SPEED_CORE, SPEED_EXTRA, GRADE_CORE, GRADE_EXTRA, ELEV_CORE, ELEV_EXTRA, AMB_CORE, AMB_EXTRA, SOC_CORE, SOC_EXTRA,
-    BATT_CORE, BATT_EXTRA, BATT_POWER, BATT_VOLT, BATT_CURR, FUEL_CORE, FUEL_EXTRA,
+    BATT_CORE, BATT_EXTRA, BATT_POWER, BATT_VOLT, BATT_CURR, FUEL_CORE, FUEL_EXTRA, MOTOR_CORE, MOTOR_EXTRA, TORQUE_WORDS,
 ];
 
 fn in_vocab(w: &str) -> bool {
@@ -355,7 +369,7 @@ fn in_vocab(w: &str) -> bool {
 
 /// Unit suffixes of plain headers (`speed_kmh`, `time_s`): single words ...
 const SUFFIX_UNITS: &[&str] = &[
-    "s", "sec", "ms", "min", "h", "hr", "mps", "kmh", "kph", "kmph", "mph", "pct", "percent", "m", "ft", "c", "f", "k", "degc", "degf", "w", "kw", "v", "a",
+    "s", "sec", "ms", "min", "h", "hr", "mps", "nm", "kmh", "kph", "kmph", "mph", "pct", "percent", "m", "ft", "c", "f", "k", "degc", "degf", "w", "kw", "v", "a",
     "gps", "ccps", "mlps", "lph", "kgph", "gph",
 ];
 /// ... and word pairs (`speed_km_h`).
@@ -485,6 +499,10 @@ fn quantity_of(words: &[String], unit_key: Option<&str>) -> Option<Q> {
             }
             _ => None,
         };
+    }
+    // A motor's torque only: an engine's or a wheel's is not the motor shaft.
+    if has(MOTOR_CORE) && has(TORQUE_WORDS) && only(&[MOTOR_CORE, MOTOR_EXTRA, TORQUE_WORDS]) {
+        return Some(Q::MotorTorque);
     }
     if has(TIME_CORE) && only(&[TIME_CORE, TIME_EXTRA]) {
         return Some(Q::Time);
@@ -847,6 +865,12 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
     let elevation_m = take(Q::Elevation).map(|c| c.0);
     let ambient_c = take(Q::Ambient).map(|c| c.0);
     let soc_pct = take(Q::Soc).map(|c| c.0);
+    let motor_torque_nm = take(Q::MotorTorque).map(|(mut tq, header, _)| {
+        if !speed_mps.is_empty() {
+            orient_motor_torque(&time_s, &speed_mps, &mut tq, &header, &mut notes);
+        }
+        tq
+    });
     let fuel = take(Q::Fuel).map(|(v, _, conv)| match conv.fuel {
         Some(FuelKind::Mass) => FuelChannel::MassGps(v),
         Some(FuelKind::Volume) => FuelChannel::VolumeCcps(v),
@@ -878,7 +902,24 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         super::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, columns, ignored, notes })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, columns, ignored, notes })
+}
+
+/// A motor torque logged negative while driving is turned round, with a
+/// note: accelerating takes driving torque whatever the road's grade, so
+/// the sign of Σ T·a over the moving samples tells the convention.
+pub(crate) fn orient_motor_torque(time_s: &[f64], speed_mps: &[f64], tq: &mut [f64], header: &str, notes: &mut Vec<String>) {
+    let mut s = 0.0;
+    for k in 1..time_s.len().min(speed_mps.len()).min(tq.len()) {
+        let dt = time_s[k] - time_s[k - 1];
+        if dt > 0.0 && speed_mps[k] > 1.0 {
+            s += tq[k] * (speed_mps[k] - speed_mps[k - 1]) / dt;
+        }
+    }
+    if s < 0.0 {
+        tq.iter_mut().for_each(|x| *x = -*x);
+        notes.push(format!("column `{header}` is negative while accelerating: the motor torque is taken with the opposite sign (positive = driving)"));
+    }
 }
 
 /// Classifies the headers and picks the columns to read: the first of each
@@ -1199,6 +1240,9 @@ impl MeasuredTrip {
         if let Some(s) = &self.soc_pct {
             cols.push(("soc_pct", s));
         }
+        if let Some(s) = &self.motor_torque_nm {
+            cols.push(("motor_torque_nm", s));
+        }
         let one_line = |s: &str| s.replace(['\n', '\r'], " ");
         let mut out = format!("# name: {}\n", one_line(&self.name));
         for n in notes {
@@ -1252,8 +1296,10 @@ impl MeasuredTrip {
         // Optional channels, kept only if every trip has them.
         let has_ambient = |t: &MeasuredTrip| t.ambient_c.is_some();
         let has_soc = |t: &MeasuredTrip| t.soc_pct.is_some();
+        let has_torque = |t: &MeasuredTrip| t.motor_torque_nm.is_some();
         let keep_ambient = trips.iter().all(has_ambient);
         let keep_soc = trips.iter().all(has_soc);
+        let keep_torque = trips.iter().all(has_torque);
         let list = trips.iter().map(|t| t.name.as_str()).collect::<Vec<_>>();
         let mut out = MeasuredTrip {
             name: list.join(" + "),
@@ -1267,11 +1313,12 @@ impl MeasuredTrip {
             battery_power_w: first.battery_power_w.as_ref().map(|_| Vec::with_capacity(total)),
             fuel: None,
             soc_pct: keep_soc.then(Vec::new),
+            motor_torque_nm: keep_torque.then(Vec::new),
             columns: first.columns.clone(),
             ignored: Vec::new(),
             notes: vec![format!("{} trips joined end to end, {} s apart: {}", trips.len(), show(JOIN_GAP_S), list.join(", "))],
         };
-        for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc)] {
+        for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque)] {
             if !kept && trips.iter().any(has) {
                 let lacking = trips.iter().filter(|t| !has(t)).count();
                 out.notes.push(format!("{what} left out: {} ha{} none", names(&|t| !has(t)), if lacking == 1 { "s" } else { "ve" }));
@@ -1293,6 +1340,7 @@ impl MeasuredTrip {
             ext(&mut out.ambient_c, t.ambient_c.as_ref());
             ext(&mut out.battery_power_w, t.battery_power_w.as_ref());
             ext(&mut out.soc_pct, t.soc_pct.as_ref());
+            ext(&mut out.motor_torque_nm, t.motor_torque_nm.as_ref());
             ext(&mut fuel, t.fuel.as_ref().map(|f| match f {
                 FuelChannel::MassGps(v) | FuelChannel::VolumeCcps(v) | FuelChannel::PowerW(v) => v,
             }));
@@ -1369,6 +1417,7 @@ impl MeasuredTrip {
         out.ambient_c = self.ambient_c.as_deref().map(mean);
         out.battery_power_w = self.battery_power_w.as_deref().map(mean);
         out.soc_pct = self.soc_pct.as_deref().map(mean);
+        out.motor_torque_nm = self.motor_torque_nm.as_deref().map(mean);
         out.fuel = self.fuel.as_ref().map(|f| match f {
             FuelChannel::MassGps(v) => FuelChannel::MassGps(mean(v)),
             FuelChannel::VolumeCcps(v) => FuelChannel::VolumeCcps(mean(v)),
@@ -1524,6 +1573,7 @@ mod tests {
                 ("Time [s]", "time"),
                 ("Velocity [km/h]", "speed"),
                 ("Elevation [m]", "elevation"),
+                ("Motor Torque [Nm]", "motor_torque"),
                 ("Battery Voltage [V]", "battery_voltage"),
                 ("Battery Current [A]", "battery_current"),
                 ("SoC [%]", "soc"),
@@ -1533,7 +1583,7 @@ mod tests {
         for h in ["displayed SoC [%]", "Ambient Temperature Sensor [°C]", "Heating Power CAN [kW]", "AirCon Power [kW]", "Requested Heating Power [W]", "Heater Voltage [V]", "Heater Current [A]", "min. SoC [%]", "Battery Temperature [°C]", "Regenerative Braking Signal"] {
             assert!(t.ignored.iter().any(|i| i == h), "{h} not in {:?}", t.ignored);
         }
-        assert_eq!(t.ignored.len(), n - 7);
+        assert_eq!(t.ignored.len(), n - 8);
         assert_eq!(t.soc_pct.as_ref().unwrap()[0], 63.4);
         assert_eq!(t.ambient_c.as_ref().unwrap()[0], 30.0);
         // Current negative while accelerating: flipped.
@@ -1767,6 +1817,43 @@ mod tests {
     }
 
     #[test]
+    fn motor_torque_is_read_by_name_and_unit_and_oriented() {
+        // The TU Munich header, N·m written out, lbf·ft, a suffix unit.
+        for (h, scale) in [("Motor Torque [Nm]", 1.0), ("motor torque (N·m)", 1.0), ("EM_Trq [lbf·ft]", NM_PER_LBF_FT), ("motor_torque_nm", 1.0), ("MotorTorque", 1.0)] {
+            let t = parse("q.csv", &format!("time_s,speed_mps,battery_power_kw,{h}\n0,0,1,0\n1,2,5,100\n2,4,5,100\n3,4,1,10\n")).unwrap();
+            let tq = t.motor_torque_nm.as_ref().unwrap_or_else(|| panic!("{h}: {:?}", t.ignored));
+            assert!(approx(tq[1], 100.0 * scale, 1e-9), "{h}: {tq:?}");
+            assert!(t.columns.iter().any(|c| c.quantity == "motor_torque"), "{h}");
+        }
+        // An engine's or a wheel's torque is not the motor's; nor is the motor's speed.
+        for h in ["Engine Torque [Nm]", "Wheel Torque [Nm]", "torque_nm", "Motor Speed [rpm]"] {
+            let t = parse("q.csv", &format!("time_s,speed_mps,battery_power_kw,{h}\n0,0,1,0\n1,2,5,100\n")).unwrap();
+            assert!(t.motor_torque_nm.is_none() && t.ignored.iter().any(|i| i == h), "{h}");
+        }
+        // Logged negative while accelerating: turned round, with a note.
+        let t = parse("q.csv", "time_s,speed_mps,battery_power_kw,motor_torque_nm\n0,0,1,0\n1,2,5,-100\n2,4,5,-100\n3,4,1,-10\n4,2,-3,50\n").unwrap();
+        assert_eq!(t.motor_torque_nm.as_deref(), Some(&[0.0, 100.0, 100.0, 10.0, -50.0][..]));
+        assert!(t.notes.iter().any(|n| n.contains("opposite sign")), "{:?}", t.notes);
+        // A unit that is not a torque's is refused by name.
+        let t = parse("q.csv", "time_s,speed_mps,battery_power_kw,Motor Torque [kW]\n0,0,1,0\n1,2,5,100\n").unwrap();
+        assert!(t.motor_torque_nm.is_none() && t.notes.iter().any(|n| n.contains("N·m or lbf·ft")), "{:?}", t.notes);
+        // Written and read back; kept by resampling and by a join of trips that all have it.
+        let back = parse("q.csv", &t2().to_csv(&[])).unwrap();
+        assert_eq!(back.motor_torque_nm, t2().motor_torque_nm);
+        assert_eq!(t2().resampled(2.0).motor_torque_nm.map(|v| v.len()), Some(3));
+        let j = MeasuredTrip::join(&[t2(), t2()]).unwrap();
+        assert_eq!(j.motor_torque_nm.map(|v| v.len()), Some(2 * t2().len()));
+        let mut without = t2();
+        without.motor_torque_nm = None;
+        let j = MeasuredTrip::join(&[t2(), without]).unwrap();
+        assert!(j.motor_torque_nm.is_none() && j.notes.iter().any(|n| n.contains("motor torque left out")), "{:?}", j.notes);
+    }
+
+    fn t2() -> MeasuredTrip {
+        parse("t2.csv", "time_s,speed_mps,battery_power_kw,motor_torque_nm\n0,0,1,0\n1,2,5,100\n2,4,5,100\n3,4,1,10\n4,2,-3,-50\n5,0,0.5,0\n").unwrap()
+    }
+
+    #[test]
     fn empty_trip_methods_do_not_panic() {
         let t = MeasuredTrip {
             name: String::new(),
@@ -1780,6 +1867,7 @@ mod tests {
             battery_power_w: None,
             fuel: None,
             soc_pct: None,
+            motor_torque_nm: None,
             columns: vec![],
             ignored: vec![],
             notes: vec![],
