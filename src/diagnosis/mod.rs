@@ -26,6 +26,7 @@ pub mod check;
 pub mod effects;
 pub mod fit;
 pub mod noise;
+pub mod shaft;
 pub mod table;
 pub mod trip;
 
@@ -167,6 +168,10 @@ pub struct Calibration {
     /// What the user should know about the calibration trip (as a
     /// diagnosis' `notes`: how it was read, joined, its ambient).
     pub notes: Vec<String>,
+    /// The constants fitted for the shaft split when the calibration trip
+    /// has a motor torque (`shaft::calibrate`): regen fraction on the road
+    /// side, motor loss factor and base accessory load on the powertrain side.
+    pub shaft_effects: Option<Vec<ParamReport>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -185,8 +190,11 @@ pub struct Diagnosis {
     pub gap_after_pct: f64,
     /// An effect name, `none` or `unexplained`.
     pub verdict: String,
-    /// The effects of the chosen model (one, or two for a pair).
+    /// The effects of the chosen model (one, or two for a pair, or one of
+    /// each side of the shaft split).
     pub verdict_effects: Vec<String>,
+    /// Their fitted magnitudes (from whichever fit chose them).
+    pub verdict_params: Vec<ParamReport>,
     pub verdict_reason: String,
     /// Single candidates that score within [`RUNNER_UP_MARGIN`] of the
     /// verdict's model: this trip cannot tell them apart from it (e.g.
@@ -203,6 +211,9 @@ pub struct Diagnosis {
     pub n_folds: usize,
     pub calibration: Option<Calibration>,
     pub validation: Option<Validation>,
+    /// The gap split at the motor shaft, when the log has the motor torque
+    /// of a BEV (`shaft`); the verdict is then taken from its two sides.
+    pub shaft: Option<shaft::ShaftSplit>,
     pub notes: Vec<String>,
 }
 
@@ -269,11 +280,15 @@ pub struct Adjusted {
     /// The elevation drift of the calibration trip's windows, which every
     /// later fit's squared error is whitened for (`noise::DriftNoise`).
     pub drift: Option<noise::DriftNoise>,
+    /// The vehicle for the shaft split, calibrated on a trip with a motor
+    /// torque (`shaft::calibrate`); the split uses this `Adjusted` itself
+    /// when there is none.
+    pub shaft: Option<Box<Adjusted>>,
 }
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None, shaft: None }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();
@@ -681,7 +696,13 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     // same held-out residual.
     let resid: Vec<f64> = data.measured_j.iter().zip(&sim).map(|(m, s)| m - s).collect();
     adj.drift = noise::DriftNoise::estimate(&resid, trip::WINDOW_S);
-    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct, discrepancy_gain_pct, drift: adj.drift, notes: data.notes.clone() };
+    // The split's own constants, on the shaft and the battery, when the
+    // trip has a motor torque.
+    let shaft_effects = shaft::calibrate(trip, &data, &Adjusted::new(v)).map(|(s, reports)| {
+        adj.shaft = Some(Box::new(s));
+        reports
+    });
+    let cal = Calibration { trip: data.name.clone(), effects: params, gap_before_pct: gap_before.unwrap_or(0.0), gap_after_pct: gap_after, noise_gap_pct: adj.noise_gap_pct, discrepancy_gain_pct, drift: adj.drift, notes: data.notes.clone(), shaft_effects };
     Ok((adj, cal))
 }
 
@@ -697,7 +718,20 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     let m_sum: f64 = data.measured_j.iter().sum();
     let s_sum: f64 = sel.baseline.full_sim.iter().sum();
     let chosen = chosen_effects(&sel);
-    let corrected = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].heldout_sim.clone());
+    let mut corrected = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].heldout_sim.clone());
+    let mut verdict = (sel.verdict.clone(), chosen.iter().map(|(e, _)| e.name().to_string()).collect::<Vec<_>>(), sel.reason.clone(), sel.ties.iter().map(|e| e.name().to_string()).collect::<Vec<_>>());
+    let mut verdict_params = sel.chosen.map(|i| reports[i].params.clone()).unwrap_or_default();
+    // The split at the motor shaft, when the log has the torque: each side
+    // diagnosed on its own; an effect found on either side is the verdict.
+    let shaft_adj = adj.shaft.as_deref().unwrap_or(adj);
+    let split = shaft::split(trip, &data, shaft_adj);
+    if let Some((sp, road_sel, pt_sel)) = &split {
+        if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
+            corrected = c.heldout_sim;
+            verdict = (c.verdict, c.effects, c.reason, c.ties);
+            verdict_params = c.params;
+        }
+    }
     let gap_after_pct = gap_pct(m_sum, corrected.iter().sum());
     // Where: step residuals before and with the chosen effect (all-data fit).
     let mut post = adj.post.clone();
@@ -757,10 +791,11 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         simulated_kj: s_sum / 1000.0,
         gap_before_pct: sel.gap_before_pct,
         gap_after_pct,
-        verdict: sel.verdict.clone(),
-        verdict_effects: chosen.iter().map(|(e, _)| e.name().to_string()).collect(),
-        verdict_reason: sel.reason.clone(),
-        verdict_ties: sel.ties.iter().map(|e| e.name().to_string()).collect(),
+        verdict: verdict.0,
+        verdict_effects: verdict.1,
+        verdict_params,
+        verdict_reason: verdict.2,
+        verdict_ties: verdict.3,
         noise_band_pct: sel.band_pct,
         where_,
         effects: reports,
@@ -769,6 +804,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         n_folds: data.n_folds(),
         calibration: None,
         validation,
+        shaft: split.map(|s| s.0),
         notes,
     })
 }

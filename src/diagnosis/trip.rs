@@ -87,6 +87,7 @@ fn channel_w(s: &Step, channel: Channel) -> f64 {
         Channel::Battery => s.battery_terminal_w,
         Channel::Fuel => s.fuel_w,
         Channel::FuelAndBattery => s.fuel_w + s.battery_terminal_w,
+        Channel::MotorShaft => s.motor_mech_w,
     }
 }
 
@@ -137,6 +138,9 @@ pub enum Channel {
     Fuel,
     /// Both summed (a PHEV with both logged).
     FuelAndBattery,
+    /// Mechanical power at the motor shaft (a logged motor torque × the
+    /// motor speed): the road's side of the split (`super::shaft`).
+    MotorShaft,
 }
 
 impl Channel {
@@ -145,6 +149,7 @@ impl Channel {
             Channel::Battery => "battery terminal energy",
             Channel::Fuel => "fuel energy",
             Channel::FuelAndBattery => "fuel + battery terminal energy",
+            Channel::MotorShaft => "motor shaft energy",
         }
     }
 }
@@ -215,6 +220,13 @@ fn measured_power(trip: &MeasuredTrip, v: &Vehicle) -> Result<(Channel, Vec<f64>
             (None, None) => Err(Error::input(ctx, "a PHEV's trip needs a fuel or a battery channel")),
         },
     }
+}
+
+/// Each window's weight in the squared error (see [`RELATIVE_SIGMA`]).
+fn window_weights(measured_j: &[f64]) -> Vec<f64> {
+    let mean_abs = measured_j.iter().map(|e: &f64| e.abs()).sum::<f64>() / measured_j.len().max(1) as f64;
+    let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
+    measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect()
 }
 
 /// Cumulative trapezoidal integral.
@@ -325,9 +337,7 @@ impl TripData {
         }
         let measured_j: Vec<f64> = edges_s.windows(2).map(|w| interp(&t, &cum_j, w[1]) - interp(&t, &cum_j, w[0])).collect();
         let fold = (0..measured_j.len()).map(|w| (w / BLOCK_WINDOWS) % N_FOLDS).collect();
-        let mean_abs = measured_j.iter().map(|e: &f64| e.abs()).sum::<f64>() / measured_j.len() as f64;
-        let floor = (FLOOR_SIGMA * mean_abs).max(1.0);
-        let weight = measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect();
+        let weight = window_weights(&measured_j);
         let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64).filter(|t| t.is_finite());
         if let Some(t) = mean_ambient_c {
             let (rho, rr) = crate::glider::ambient_factors(t);
@@ -372,6 +382,7 @@ impl TripData {
                 Channel::Battery => b,
                 Channel::Fuel => f,
                 Channel::FuelAndBattery => f + b,
+                Channel::MotorShaft => s.motor_mech_w * s.dt_s,
             });
         }
         if let Some(d) = &self.discrepancy {
@@ -379,7 +390,7 @@ impl TripData {
                 *ek += dk;
             }
         }
-        if self.channel != Channel::Battery {
+        if matches!(self.channel, Channel::Fuel | Channel::FuelAndBattery) {
             for &(eff, x) in post {
                 match eff {
                     EffectKind::ColdStart if x != 0.0 => {
@@ -420,6 +431,17 @@ impl TripData {
             c.push(acc);
         }
         self.edges_s.windows(2).map(|w| interp(&t, &c, w[1]) - interp(&t, &c, w[0])).collect()
+    }
+
+    /// The same trip compared on another measured channel (`power_w` at
+    /// every raw sample, W): its windows, folds and trace are this trip's,
+    /// its weights from its own energies; no calibration terms.
+    pub fn on_channel(&self, channel: Channel, power_w: &[f64]) -> TripData {
+        let cum_j = cumulative(&self.cum_t_s, power_w);
+        let t = &self.cum_t_s;
+        let measured_j: Vec<f64> = self.edges_s.windows(2).map(|w| interp(t, &cum_j, w[1]) - interp(t, &cum_j, w[0])).collect();
+        let weight = window_weights(&measured_j);
+        TripData { channel, measured_j, weight, cum_j, discrepancy: None, drift: None, ..self.clone() }
     }
 
     /// Measured energy between two times, J.

@@ -92,6 +92,9 @@ pub struct SynthCar {
     /// road load, battery and engine cooling follow it. None: the drive's
     /// defaults ([`super::drive::AMBIENT_BEV_C`], [`super::drive::AMBIENT_CONV_C`]).
     pub ambient_c: Option<f64>,
+    /// A BEV's log also has the motor's torque (`motor_torque_nm`, as the
+    /// TU Munich logs have it from the CAN bus); off by default.
+    pub log_motor_torque: bool,
 }
 
 fn positive(ctx: &str, field: &str, v: f64) -> Result<f64> {
@@ -148,6 +151,7 @@ impl SynthCar {
                 let rotor = J_ROTOR_PER_NM * t_max * final_drive * final_drive / r2;
                 let soc0 = (b.soc_initial_pct / 100.0).clamp(0.05, 1.0);
                 Ok(SynthCar {
+                    log_motor_torque: false,
                     ambient_c: g.ambient_c,
                     id: spec.id.clone(),
                     mass_kg,
@@ -189,6 +193,7 @@ impl SynthCar {
                 let mid = t.gear_ratios[t.gear_ratios.len() / 2];
                 let eng_side = J_ENGINE_PER_L * disp * (mid * final_drive).powi(2) / r2;
                 Ok(SynthCar {
+                    log_motor_torque: false,
                     ambient_c: g.ambient_c,
                     id: spec.id.clone(),
                     mass_kg,

@@ -116,6 +116,8 @@ pub struct Sample {
     pub gear: usize,
     pub engine_rpm: f64,
     pub coolant_c: f64,
+    /// BEV motor torque, N·m (positive = driving).
+    pub motor_torque_nm: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -369,6 +371,7 @@ fn run_bev(car: &SynthCar, p: &BevParts, target: &Target, inj: Injection, seed: 
             voltage_v: bs.voltage_v,
             current_a: bs.current_a,
             soc,
+            motor_torque_nm: t_m,
             ..Sample::default()
         });
         v = v1;

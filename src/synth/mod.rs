@@ -229,7 +229,7 @@ fn check_target(t: &Target) -> Result<()> {
 fn measured(car: &SynthCar, run: &drive::Run, noise: Noise, seed: u64) -> (String, f64) {
     let level = if noise.level.is_finite() { noise.level.max(0.0) } else { 0.0 };
     match &car.drive {
-        Drive::Bev(_) => sensors::bev_csv(run, level, seed),
+        Drive::Bev(_) => sensors::bev_csv(run, level, seed, car.log_motor_torque),
         Drive::Conventional(p) => sensors::conv_csv(run, level, seed, p.density_g_per_cc, p.engine.lhv_j_per_kg),
     }
 }

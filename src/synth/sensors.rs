@@ -25,6 +25,12 @@ const FUEL_LAG_TAU_S: f64 = 0.5;
 const FUEL_Q_CCPS: f64 = 0.001;
 /// Ambient temperature sensor σ at level 1, °C.
 const AMBIENT_SIGMA_C: f64 = 0.2;
+/// Motor torque from the CAN bus: σ at level 1 and resolution, N·m (the
+/// TU Munich logs step in whole N·m).
+pub const TORQUE_SIGMA_NM: f64 = 1.0;
+pub const TORQUE_Q_NM: f64 = 1.0;
+/// Its own random stream, so the other channels do not change with it.
+const STREAM_TORQUE: u64 = 3;
 
 fn quant(x: f64, q: f64, on: bool) -> f64 {
     if on {
@@ -56,7 +62,10 @@ pub const BEV_HEADER: &str = "time_s,speed_kmh,elevation_m,battery_voltage_v,bat
 pub const CONV_HEADER: &str = "time_s,speed_mph,elevation_m,fuel_rate_ccps,ambient_c";
 
 /// BEV CSV at 10 Hz and the measured terminal energy Σ V·I·Δt, J.
-pub fn bev_csv(run: &Run, level: f64, seed: u64) -> (String, f64) {
+/// With `torque`, a last column `motor_torque_nm` (the CAN estimate:
+/// ±[`TORQUE_SIGMA_NM`] noise, [`TORQUE_Q_NM`] steps; drawn after every
+/// other channel's noise, so the other columns are those of a log without it).
+pub fn bev_csv(run: &Run, level: f64, seed: u64, torque: bool) -> (String, f64) {
     let on = level > 0.0;
     let mut rng = Rng::new(seed, STREAM_SENSORS);
     let mut drift = Ou::new(&mut rng, ELEV_DRIFT_SIGMA_M * level, ELEV_DRIFT_TAU_S, DT_S);
@@ -64,8 +73,12 @@ pub fn bev_csv(run: &Run, level: f64, seed: u64) -> (String, f64) {
     let (mut lag_v, mut lag_i) = (Lag::new(BATT_LAG_TAU_S, on), Lag::new(BATT_LAG_TAU_S, on));
     let mut out = String::with_capacity(run.samples.len() * 48 + 100);
     out.push_str(BEV_HEADER);
+    if torque {
+        out.push_str(",motor_torque_nm");
+    }
     out.push('\n');
     let mut energy = 0.0;
+    let mut rng_tq = Rng::new(seed, STREAM_TORQUE);
     for s in &run.samples {
         let speed = if s.v_mps > 0.0 { (s.v_mps + SPEED_SIGMA_MPS * level * rng.normal()).max(0.0) } else { 0.0 };
         let speed_kmh = quant(speed / MPS_PER_KPH, 0.01, on);
@@ -76,10 +89,15 @@ pub fn bev_csv(run: &Run, level: f64, seed: u64) -> (String, f64) {
         let amb = quant(run.ambient_c + AMBIENT_SIGMA_C * level * rng.normal(), 0.1, on);
         energy += volt * amp * DT_S;
         if on {
-            out.push_str(&format!("{:.1},{:.2},{:.0},{:.2},{:.1},{:.1},{:.1}\n", s.t_s, speed_kmh, elev, volt, amp, soc, amb));
+            out.push_str(&format!("{:.1},{:.2},{:.0},{:.2},{:.1},{:.1},{:.1}", s.t_s, speed_kmh, elev, volt, amp, soc, amb));
         } else {
-            out.push_str(&format!("{:.1},{:.4},{:.3},{:.4},{:.4},{:.4},{:.2}\n", s.t_s, speed_kmh, elev, volt, amp, soc, amb));
+            out.push_str(&format!("{:.1},{:.4},{:.3},{:.4},{:.4},{:.4},{:.2}", s.t_s, speed_kmh, elev, volt, amp, soc, amb));
         }
+        if torque {
+            let tq = quant(s.motor_torque_nm + TORQUE_SIGMA_NM * level * rng_tq.normal(), TORQUE_Q_NM, on);
+            out.push_str(&format!(",{tq}"));
+        }
+        out.push('\n');
     }
     (out, energy)
 }

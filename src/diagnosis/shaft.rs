@@ -1,0 +1,352 @@
+//! The split at the motor shaft: when a BEV's log has its motor torque,
+//! the gap is cut in two where the road ends and the powertrain begins.
+//!
+//! - **Road side**: the measured mechanical power at the motor shaft (the
+//!   logged torque × the motor speed from the measured speed, Eq 3-24)
+//!   against the model's (`Step::motor_mech_w`, from the glider's road
+//!   load, inertia and grade through the driveline and regen split). Road
+//!   load, mass, wind, tyres, the driveline and the regen fraction act here.
+//! - **Powertrain side**: the measured battery terminal energy against the
+//!   model's electric side driven by the *measured* shaft power: motor and
+//!   inverter losses (Eq 3-38) and accessories (3.3.3). Whatever the road
+//!   did is in the torque, so an accessory load or a motor map is fitted
+//!   without the road's uncertainty (wind, wet or cold tyres), which on a
+//!   whole-gap fit is as large as a heater.
+//!
+//! Each side is diagnosed with the same candidates, folds and penalty as
+//! the whole gap (`super::select`). The two parts of the battery gap add up
+//! exactly: measured − model = (measured − model on the measured shaft
+//! power) + (model on the measured shaft power − model).
+//!
+//! The thesis compares only whole-cycle energies (Ch. 4); the split is
+//! ours. The motor speed comes from the vehicle speed (no wheel slip), and
+//! the logged torque is taken as the motor's shaft torque as it is (a CAN
+//! torque is the inverter's estimate, not a torque-meter reading).
+
+use serde::Serialize;
+
+use super::effects::EffectKind;
+use super::fit::{self, Observer};
+use super::trip::{cumulative, interp, Channel, TripData};
+use super::{effect_reports, gap_pct, select, Adjusted, EffectReport, Selection};
+use crate::io::measured::MeasuredTrip;
+use crate::vehicle::{PowertrainKind, Vehicle};
+
+/// How many of each side's candidates the report lists.
+pub const SIDE_EFFECTS_LISTED: usize = 6;
+
+/// One side of the split.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShaftSide {
+    /// What is compared: "motor shaft energy" or "battery terminal energy".
+    pub compared: String,
+    pub measured_kj: f64,
+    pub simulated_kj: f64,
+    pub gap_before_pct: f64,
+    /// On held-out windows with the side's verdict, %.
+    pub gap_after_pct: f64,
+    pub verdict: String,
+    pub verdict_effects: Vec<String>,
+    pub verdict_reason: String,
+    pub verdict_ties: Vec<String>,
+    pub noise_band_pct: f64,
+    /// Candidates, best first (the first [`SIDE_EFFECTS_LISTED`]).
+    pub effects: Vec<EffectReport>,
+}
+
+/// The gap split at the motor shaft.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShaftSplit {
+    pub road: ShaftSide,
+    pub powertrain: ShaftSide,
+    /// The battery energy of the model driven by the measured shaft power, kJ.
+    pub battery_on_measured_shaft_kj: f64,
+    /// The parts of the battery gap (measured − model), kJ: the road's
+    /// (model on the measured shaft power − model) and the powertrain's
+    /// (measured − model on the measured shaft power); they sum to the gap.
+    pub road_part_kj: f64,
+    pub powertrain_part_kj: f64,
+}
+
+/// Measured power at the motor shaft at every raw sample of the trip, W;
+/// None unless the vehicle is a BEV (its motor turns with the wheels through
+/// the final drive only) and the log has a motor torque.
+pub fn measured_shaft_w(trip: &MeasuredTrip, v: &Vehicle) -> Option<Vec<f64>> {
+    if v.kind != PowertrainKind::Bev || v.motor.is_none() {
+        return None;
+    }
+    let tq = trip.motor_torque_nm.as_ref()?;
+    Some(tq.iter().zip(&trip.speed_mps).map(|(t, s)| t * v.driveline.shaft_speed_rad_s(*s)).collect())
+}
+
+/// The powertrain side's observer: the battery windows of the trip, the
+/// model's electric side driven by the logged torque at the measured speed.
+pub struct OnMeasuredShaft<'a> {
+    pub data: &'a TripData,
+    torque_nm: Vec<f64>,
+    motor_rad_s: Vec<f64>,
+}
+
+impl<'a> OnMeasuredShaft<'a> {
+    pub fn new(data: &'a TripData, trip: &MeasuredTrip, v: &Vehicle) -> Option<OnMeasuredShaft<'a>> {
+        measured_shaft_w(trip, v)?;
+        let tq = trip.motor_torque_nm.clone()?;
+        let w = trip.speed_mps.iter().map(|s| v.driveline.shaft_speed_rad_s(*s)).collect();
+        Some(OnMeasuredShaft { data, torque_nm: tq, motor_rad_s: w })
+    }
+}
+
+impl Observer for OnMeasuredShaft<'_> {
+    fn measured(&self) -> &[f64] {
+        &self.data.measured_j
+    }
+    fn fold(&self) -> &[usize] {
+        &self.data.fold
+    }
+    fn n_folds(&self) -> usize {
+        self.data.n_folds()
+    }
+    fn weight(&self) -> &[f64] {
+        &self.data.weight
+    }
+    /// Battery terminal power = shaft power + motor loss (Eq 3-38, at the
+    /// logged torque) + accessories (3.3.4): what `powertrain::electric_side`
+    /// adds on the way to the battery.
+    fn simulate(&self, v: &Vehicle, _post: &[(EffectKind, f64)]) -> Vec<f64> {
+        let Some(m) = &v.motor else { return vec![0.0; self.data.measured_j.len()] };
+        let p: Vec<f64> = self.torque_nm.iter().zip(&self.motor_rad_s).map(|(t, w)| t * w + m.loss_w(*t, *w) + v.accessory_w).collect();
+        let t = &self.data.cum_t_s;
+        let c = cumulative(t, &p);
+        self.data.edges_s.windows(2).map(|e| interp(t, &c, e[1]) - interp(t, &c, e[0])).collect()
+    }
+}
+
+fn side(obs: &dyn Observer, adj: &Adjusted, compared: &str) -> (ShaftSide, Selection) {
+    let sel = select(obs, adj, 0.0);
+    let reports = effect_reports(&sel, obs);
+    let m: f64 = obs.measured().iter().sum();
+    let s: f64 = sel.baseline.full_sim.iter().sum();
+    let after = match sel.chosen {
+        Some(i) => gap_pct(m, sel.ranked[i].heldout_sim.iter().sum()),
+        None => sel.gap_before_pct,
+    };
+    let chosen: Vec<String> = super::chosen_effects(&sel).iter().map(|(e, _)| e.name().to_string()).collect();
+    let s_side = ShaftSide {
+        compared: compared.to_string(),
+        measured_kj: m / 1000.0,
+        simulated_kj: s / 1000.0,
+        gap_before_pct: sel.gap_before_pct,
+        gap_after_pct: after,
+        verdict: sel.verdict.clone(),
+        verdict_effects: chosen,
+        verdict_reason: sel.reason.clone(),
+        verdict_ties: sel.ties.iter().map(|e| e.name().to_string()).collect(),
+        noise_band_pct: sel.band_pct,
+        effects: reports.into_iter().take(SIDE_EFFECTS_LISTED).collect(),
+    };
+    (s_side, sel)
+}
+
+/// The split of a trip's gap, with both sides diagnosed, and the chosen
+/// models of each side (for the combined verdict); None without a motor
+/// torque or for a powertrain other than a BEV.
+pub fn split(trip: &MeasuredTrip, data: &TripData, adj: &Adjusted) -> Option<(ShaftSplit, Selection, Selection)> {
+    let shaft_w = measured_shaft_w(trip, &adj.vehicle)?;
+    if data.channel != Channel::Battery {
+        return None;
+    }
+    let battery_model_kj = plain(data).simulate(&adj.vehicle, &adj.post).iter().sum::<f64>() / 1000.0;
+    let road_data = data.on_channel(Channel::MotorShaft, &shaft_w);
+    let pt = OnMeasuredShaft::new(data, trip, &adj.vehicle)?;
+    let (road, road_sel) = side(&road_data, adj, Channel::MotorShaft.name());
+    let (powertrain, pt_sel) = side(&pt, adj, Channel::Battery.name());
+    let on_shaft_kj = powertrain.simulated_kj;
+    let measured_kj = powertrain.measured_kj;
+    let split = ShaftSplit { road_part_kj: on_shaft_kj - battery_model_kj, powertrain_part_kj: measured_kj - on_shaft_kj, battery_on_measured_shaft_kj: on_shaft_kj, road, powertrain };
+    Some((split, road_sel, pt_sel))
+}
+
+/// The vehicle's constants for the split, fitted on a calibration trip with
+/// a motor torque: the motor loss factor and the base accessory load on the
+/// powertrain side, jointly (what the car's motor and its always-on loads
+/// are, free of the calibration trip's wind and road), and the regen
+/// fraction on the road side (how much of the braking the motor takes,
+/// which the negative torque shows), then its rolling resistance and aero
+/// drag there. None without a torque.
+pub fn calibrate(trip: &MeasuredTrip, data: &TripData, base: &Adjusted) -> Option<(Adjusted, Vec<super::ParamReport>)> {
+    let shaft_w = measured_shaft_w(trip, &base.vehicle)?;
+    let v = &base.vehicle;
+    let road_data = data.on_channel(Channel::MotorShaft, &shaft_w);
+    let regen = fit::fit_single(&road_data, v, EffectKind::RegenFraction, EffectKind::RegenFraction.bounds(v, 0.0), EffectKind::RegenFraction.neutral(v));
+    let mut reports = Vec::new();
+    let mut adj = base.clone();
+    if EffectKind::RegenFraction.applies(v) {
+        adj = adj.with(&regen.effects());
+        reports.extend(regen.params.iter().map(param_report));
+    }
+    // The road load the torque shows, as this car's: rolling resistance and
+    // aero drag factors on the coast-down terms, jointly (a CAN torque's
+    // scale and the coast-down's own error land here too). Still offered
+    // as a trip's effect on top (tyres, wind).
+    let v = &adj.vehicle;
+    let f = |e: EffectKind| fit::fit_single(&road_data, v, e, e.bounds(v, 0.0), e.neutral(v));
+    let road = fit::fit_pair(&road_data, v, &f(EffectKind::RollingResistance), &f(EffectKind::AeroDrag));
+    reports.extend(road.params.iter().map(param_report));
+    adj = adj.with(&road.effects());
+    let pt = OnMeasuredShaft::new(data, trip, &adj.vehicle)?;
+    let v = &adj.vehicle;
+    let f = |e: EffectKind| fit::fit_single(&pt, v, e, e.bounds(v, 0.0), e.neutral(v));
+    let pair = fit::fit_pair(&pt, v, &f(EffectKind::MotorEfficiency), &f(EffectKind::AccessoryPower));
+    reports.extend(pair.params.iter().map(param_report));
+    adj = adj.with(&pair.effects());
+    if !adj.fixed.contains(&EffectKind::MotorEfficiency) {
+        adj.fixed.push(EffectKind::MotorEfficiency);
+    }
+    Some((adj, reports))
+}
+
+fn param_report(p: &fit::Param) -> super::ParamReport {
+    super::ParamReport { name: p.effect.name().into(), magnitude: p.value, unit: p.effect.unit().into(), uncertainty: p.uncertainty, at_bound: p.at_bound }
+}
+
+/// The trip without a calibration's terms (the split's vehicle has its own
+/// constants, `calibrate`).
+fn plain(data: &TripData) -> TripData {
+    TripData { discrepancy: None, drift: None, ..data.clone() }
+}
+
+/// The verdict both sides give together.
+pub struct Combined {
+    pub verdict: String,
+    pub effects: Vec<String>,
+    pub params: Vec<super::ParamReport>,
+    pub reason: String,
+    pub ties: Vec<String>,
+    /// Battery energy per window of the whole model with both sides'
+    /// effects, each window's from the values fitted without its fold, J.
+    pub heldout_sim: Vec<f64>,
+}
+
+/// The effects chosen on either side, the side with the larger part of the
+/// battery gap first; None when neither side chose one (the whole-gap
+/// diagnosis then stands: within the noise, or not explained).
+pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selection, pt: &Selection) -> Option<Combined> {
+    let mut sides: Vec<(f64, &str, &Selection, &ShaftSide)> = Vec::new();
+    if pt.chosen.is_some() {
+        sides.push((sp.powertrain_part_kj.abs(), "powertrain side", pt, &sp.powertrain));
+    }
+    if road.chosen.is_some() {
+        sides.push((sp.road_part_kj.abs(), "road side", road, &sp.road));
+    }
+    if sides.is_empty() {
+        return None;
+    }
+    sides.sort_by(|a, b| b.0.total_cmp(&a.0));
+    fn chosen(sel: &Selection) -> &super::fit::Candidate {
+        &sel.ranked[sel.chosen.unwrap_or(0)]
+    }
+    let mut effects = Vec::new();
+    let mut params = Vec::new();
+    for (_, _, _, side) in &sides {
+        effects.extend(side.verdict_effects.iter().cloned());
+        params.extend(side.effects.first().map(|r| r.params.clone()).unwrap_or_default());
+    }
+    // Held out: fold k's windows from the whole model with each side's
+    // values fitted without fold k.
+    let base = plain(data);
+    let mut heldout = vec![0.0; data.measured_j.len()];
+    for k in 0..data.n_folds() {
+        let mut eff: Vec<(EffectKind, f64)> = Vec::new();
+        for (_, _, sel, _) in &sides {
+            let c = chosen(sel);
+            let vals = c.fold_values.get(k).cloned().unwrap_or_else(|| c.params.iter().map(|p| p.value).collect());
+            eff.extend(c.params.iter().map(|p| p.effect).zip(vals));
+        }
+        let a = adj.with(&eff);
+        let sim = base.simulate(&a.vehicle, &a.post);
+        for (i, f) in data.fold.iter().enumerate() {
+            if *f == k {
+                heldout[i] = sim.get(i).copied().unwrap_or(0.0);
+            }
+        }
+    }
+    let part = |name: &str, kj: f64, side: &ShaftSide| format!("{name} {kj:+.0} kJ ({}: {})", side.verdict, side.verdict_reason);
+    let reason = format!(
+        "split at the motor shaft (the log's torque): {}; {}",
+        part("powertrain side", sp.powertrain_part_kj, &sp.powertrain),
+        part("road side", sp.road_part_kj, &sp.road)
+    );
+    let ties = sides[0].3.verdict_ties.clone();
+    Some(Combined { verdict: sides[0].3.verdict.clone(), effects, params, reason, ties, heldout_sim: heldout })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnosis::{calibrate, check, diagnose};
+    use crate::io::measured;
+    use crate::presets;
+    use crate::synth::{self, Injection, Noise, SynthCar, Target};
+
+    fn i3() -> (Vehicle, SynthCar) {
+        let spec = presets::preset("i3-2014").unwrap();
+        let mut car = SynthCar::from_spec(&spec).unwrap();
+        car.log_motor_torque = true;
+        (Vehicle::from_spec(&spec).unwrap(), car)
+    }
+
+    fn trip(car: &SynthCar, target: &Target, inj: Injection, seed: u64) -> MeasuredTrip {
+        let t = synth::generate(car, target, inj, Noise { level: 1.0 }, seed);
+        measured::parse(&t.name, &t.csv).unwrap()
+    }
+
+    /// The generator's own motor and road (never the model's): with the
+    /// torque logged, a heater lands on the powertrain side and a headwind
+    /// on the road side, each with its size.
+    #[test]
+    fn a_heater_is_found_behind_the_shaft_and_a_headwind_in_front_of_it() {
+        let (v, car) = i3();
+        let cal = trip(&car, &check::calibration_target(), Injection::None, 1000);
+        assert!(cal.motor_torque_nm.is_some());
+        let (adj, c) = calibrate(&v, &cal).unwrap();
+        let consts = c.shaft_effects.expect("a torque calibration");
+        assert_eq!(consts.iter().map(|p| p.name.as_str()).collect::<Vec<_>>(), ["regen_fraction", "rolling_resistance", "aero_drag", "motor_efficiency", "accessory_power"]);
+        let targets = check::targets(false);
+        let town1 = &targets[2];
+        let hwfet = &targets[1];
+        let heater = trip(&car, town1, Injection::AccessoryPower { watts: 2500.0 }, 7);
+        let d = diagnose(&adj, &heater, None).unwrap();
+        let s = d.shaft.as_ref().expect("a split");
+        assert_eq!(s.powertrain.verdict, "accessory_power", "{}", s.powertrain.verdict_reason);
+        let w = s.powertrain.effects[0].magnitude;
+        assert!((w - 2500.0).abs() < 0.05 * 2500.0, "{w} W");
+        assert_eq!(d.verdict, "accessory_power", "{}", d.verdict_reason);
+        assert!((d.verdict_params[0].magnitude - w).abs() < 1e-9);
+        eprintln!("heater: {w:.0} W; parts road {:.0} kJ, powertrain {:.0} kJ", s.road_part_kj, s.powertrain_part_kj);
+        // Most of the heater's battery energy is on the powertrain side.
+        assert!(s.powertrain_part_kj > 4.0 * s.road_part_kj.abs(), "{} vs {}", s.powertrain_part_kj, s.road_part_kj);
+
+        let wind = trip(&car, hwfet, Injection::Headwind { mps: 5.0 }, 8);
+        let d = diagnose(&adj, &wind, None).unwrap();
+        let s = d.shaft.as_ref().expect("a split");
+        assert!(["headwind", "rolling_resistance", "aero_drag"].contains(&s.road.verdict.as_str()), "{}", s.road.verdict_reason);
+        assert_ne!(s.powertrain.verdict, "accessory_power", "{}", s.powertrain.verdict_reason);
+        assert!(s.road_part_kj > 4.0 * s.powertrain_part_kj.abs(), "{} vs {}", s.road_part_kj, s.powertrain_part_kj);
+        eprintln!("headwind: road {} {:.2}, powertrain {}; parts road {:.0} kJ, powertrain {:.0} kJ", s.road.verdict, s.road.effects[0].magnitude, s.powertrain.verdict, s.road_part_kj, s.powertrain_part_kj);
+    }
+
+    #[test]
+    fn no_split_without_a_torque_or_for_a_car_with_an_engine() {
+        let (v, mut car) = i3();
+        car.log_motor_torque = false;
+        let t = trip(&car, &check::targets(true)[0], Injection::None, 3);
+        assert!(measured_shaft_w(&t, &v).is_none());
+        let d = diagnose(&crate::diagnosis::Adjusted::new(&v), &t, None).unwrap();
+        assert!(d.shaft.is_none());
+        let mut with = t.clone();
+        with.motor_torque_nm = Some(vec![10.0; t.len()]);
+        let camry = Vehicle::from_spec(&presets::preset("camry-2018").unwrap()).unwrap();
+        assert!(measured_shaft_w(&with, &camry).is_none());
+        assert!(measured_shaft_w(&with, &v).is_some());
+    }
+}
