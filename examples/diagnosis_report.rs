@@ -40,17 +40,21 @@ fn logged_hvac_kw(p: &Path) -> f64 {
 }
 
 fn effect_of(d: &diagnosis::Diagnosis, name: &str) -> Option<f64> {
-    let chosen = d.effects.iter().find(|e| {
-        let names: Vec<&str> = e.params.iter().map(|p| p.name.as_str()).collect();
-        names.len() == d.verdict_effects.len() && d.verdict_effects.iter().all(|v| names.contains(&v.as_str()))
-    })?;
-    chosen.params.iter().find(|p| p.name == name).map(|p| p.magnitude)
+    d.verdict_params.iter().find(|p| p.name == name).map(|p| p.magnitude)
+}
+
+/// The split at the motor shaft, as a cell.
+fn split_text(d: &diagnosis::Diagnosis) -> String {
+    d.shaft.as_ref().map_or("–".into(), |s| {
+        format!("road {:+.0} kJ ({}, {:+.1} % at the shaft) · powertrain {:+.0} kJ ({})", s.road_part_kj, s.road.verdict, s.road.gap_before_pct, s.powertrain_part_kj, s.powertrain.verdict)
+    })
 }
 
 fn cal_text(c: &diagnosis::Calibration) -> String {
     let l: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
     let d = c.discrepancy_gain_pct.map_or(String::new(), |g| format!(", discrepancy term: held-out error −{g:.1} %"));
-    format!("{} (own gap {:+.1} % → {:+.1} %{d}, noise band ±{:.1} %)", l.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct)
+    let s = c.shaft_effects.as_ref().map_or(String::new(), |s| format!("; at the shaft: {}", s.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect::<Vec<_>>().join(", ")));
+    format!("{} (own gap {:+.1} % → {:+.1} %{d}, noise band ±{:.1} %){s}", l.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct)
 }
 
 fn main() {
@@ -124,7 +128,7 @@ fn main() {
                     continue;
                 }
                 let d = diagnosis::diagnose(&adj, &trip(&path(t)), None).unwrap();
-                cells.push(format!("{:+.1} %", d.gap_before_pct));
+                cells.push(format!("{:+.1} % ({})", d.gap_before_pct, split_text(&d)));
             }
             writeln!(out, "| {c} | {} | {} |", cal_text(&cal), cells.join(" | ")).unwrap();
             cals.push((c.to_string(), adj));
@@ -144,7 +148,7 @@ fn main() {
         writeln!(out, "\nAll four summer trips joined: {}\n", cal_text(&cal)).unwrap();
         cals.push(("all four".to_string(), adj));
         writeln!(out, "\nTrips with HVAC, diagnosed with the vehicle calibrated on each summer trip and on all four joined; the logged heating + A/C power (never an input) is the ground truth (target: `accessory_power` within 25 %):\n").unwrap();
-        writeln!(out, "| trip | logged HVAC kW | calibrated on | gap | verdict | accessory_power fitted kW | error | best model with accessory_power |\n|---|---|---|---|---|---|---|---|").unwrap();
+        writeln!(out, "| trip | logged HVAC kW | calibrated on | gap | verdict | accessory_power fitted kW | error | split at the motor shaft | whole-gap model with accessory_power |\n|---|---|---|---|---|---|---|---|---|").unwrap();
         for t in hvac {
             let truth = logged_hvac_kw(&path(t));
             for (c, adj) in &cals {
@@ -156,11 +160,12 @@ fn main() {
                 });
                 writeln!(
                     out,
-                    "| {t} | {truth:.2} | {c} | {:+.1} % | {} | {} | {} | {} |",
+                    "| {t} | {truth:.2} | {c} | {:+.1} % | {} | {} | {} | {} | {} |",
                     d.gap_before_pct,
                     if d.verdict_effects.len() > 1 { format!("{} ({})", d.verdict, d.verdict_effects.join("+")) } else { d.verdict.clone() },
                     fitted.map_or("–".into(), |f| format!("{f:.2}")),
                     fitted.map_or("–".into(), |f| format!("{:+.0} %", 100.0 * (f - truth) / truth)),
+                    split_text(&d),
                     alt.unwrap_or_else(|| "–".into())
                 )
                 .unwrap();

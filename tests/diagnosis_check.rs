@@ -57,8 +57,7 @@ fn i3() -> Vehicle {
 }
 
 fn accessory_kw(d: &diagnosis::Diagnosis) -> Option<f64> {
-    let chosen = d.effects.iter().find(|e| e.params.len() == d.verdict_effects.len() && e.params.iter().all(|p| d.verdict_effects.contains(&p.name)))?;
-    chosen.params.iter().find(|p| p.name == "accessory_power").map(|p| p.magnitude / 1000.0)
+    d.verdict_params.iter().find(|p| p.name == "accessory_power").map(|p| p.magnitude / 1000.0)
 }
 
 #[test]
@@ -68,14 +67,39 @@ fn real_i3_winter_heating_is_found_as_accessory_power() {
     for t in ["TripB16", "TripB17", "TripB23"] {
         let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
         assert_eq!(d.verdict, "accessory_power", "{t}: {} ({})", d.verdict, d.verdict_reason);
-        assert!(d.gap_after_pct.abs() < 0.25 * d.gap_before_pct.abs(), "{t}: gap {:+.1} → {:+.1}", d.gap_before_pct, d.gap_after_pct);
+        // The whole-gap fit closes the gap on held-out windows...
+        let whole = &d.effects[0];
+        assert!(whole.params.iter().any(|p| p.name == "accessory_power"), "{t}: {}", whole.name);
+        assert!(whole.heldout_gap_after_pct.abs() < 0.25 * d.gap_before_pct.abs(), "{t}: gap {:+.1} → {:+.1}", d.gap_before_pct, whole.heldout_gap_after_pct);
+        // ... and so does the accessory load behind the motor shaft (the
+        // logs have the motor torque): the powertrain side's gap.
+        let s = d.shaft.as_ref().expect("the TU Munich logs have the motor torque");
+        assert_eq!(s.powertrain.verdict, "accessory_power", "{t}");
+        assert!(s.powertrain.gap_after_pct.abs() < 0.25 * s.powertrain.gap_before_pct.abs(), "{t}: {:+.1} → {:+.1}", s.powertrain.gap_before_pct, s.powertrain.gap_after_pct);
     }
 }
 
-/// Known miss (docs/diagnosis.md): calibrated on A22, the fitted accessory
-/// power is 18–56 % above the logged heating + A/C on the winter trips
-/// (which also draw ~0.25 kW more base load at standstill and run colder),
-/// and the A/C of TripA07 is not found.
+/// The split at the motor shaft on the real trips, calibrated on A22: the
+/// heating and the A/C are fitted behind the shaft within 25 % of the
+/// logged power on all five HVAC trips (measured 2026-12-15: A07 +6 %,
+/// B16 +12 %, B17 +18 %, B23 +8 %, B26 +7 %).
+#[test]
+fn real_i3_hvac_behind_the_motor_shaft_within_25_pct_of_the_logged_power() {
+    let Some(cal) = tum("TripA22") else { return };
+    let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
+    for (t, logged_kw) in [("TripA07", 1.33), ("TripB16", 1.45), ("TripB17", 1.27), ("TripB23", 1.94), ("TripB26", 1.20)] {
+        let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
+        assert!(d.verdict_effects.iter().any(|e| e == "accessory_power"), "{t}: {:?}", d.verdict_effects);
+        let kw = accessory_kw(&d).unwrap();
+        assert!((kw - logged_kw).abs() <= 0.25 * logged_kw, "{t}: {kw:.2} kW vs logged {logged_kw:.2} kW");
+    }
+}
+
+/// Known miss (docs/diagnosis.md): calibrated on A22, every accessory power
+/// is within 25 % (the test above), but on TripA07 the verdict names the
+/// road side's `headwind` first: its part of the battery gap (−3.0 MJ: the
+/// model needs more at the shaft on this highway trip than the torque
+/// shows) is a little larger than the A/C's (+3.0 MJ).
 #[test]
 #[ignore]
 fn real_i3_hvac_magnitude_within_25_pct_of_the_logged_power() {

@@ -418,6 +418,10 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         // Stages apply in turn: an effect fitted again acts on top of its first fit.
         let list: Vec<String> = c.effects.iter().enumerate().map(|(i, p)| format!("{} {:.3} {}{}", p.name, p.magnitude, p.unit, if c.effects[..i].iter().any(|q| q.name == p.name) { " on top of the first" } else { "" })).collect();
         say!("  calibrated on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, if list.is_empty() { "no change".to_string() } else { list.join(", ") }, c.gap_before_pct, c.gap_after_pct);
+        if let Some(sh) = &c.shaft_effects {
+            let list: Vec<String> = sh.iter().map(|p| format!("{} {:.3} {}", p.name, p.magnitude, p.unit)).collect();
+            say!("  for the split at the motor shaft (its torque): {}", list.join(", "));
+        }
         for n in &c.notes {
             say!("    calibration trip: {n}");
         }
@@ -432,7 +436,16 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         }
         say!("     {:<24} {:>7.0} s  measured {:>9.1} kJ  model {:>9.1} kJ  share {:>+7.1} %  gap {:>+8.1} -> {:>+8.1} kJ held out", s.regime, s.time_s, s.measured_kj, s.simulated_kj, s.gap_share_pct, s.residual_kj, s.residual_after_heldout_kj);
     }
+    if let Some(s) = &d.shaft {
+        say!("\n  split at the motor shaft (the log's motor torque):");
+        say!("   road side, {}: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.road.compared, s.road.measured_kj, s.road.simulated_kj, s.road.gap_before_pct, s.road.gap_after_pct, s.road.verdict, s.road.verdict_reason);
+        say!("   powertrain side, {} on the measured shaft power: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.powertrain.compared, s.powertrain.measured_kj, s.powertrain.simulated_kj, s.powertrain.gap_before_pct, s.powertrain.gap_after_pct, s.powertrain.verdict, s.powertrain.verdict_reason);
+        say!("   of the battery gap: road side {:+.0} kJ, powertrain side {:+.0} kJ", s.road_part_kj, s.powertrain_part_kj);
+    }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
+    if !d.verdict_params.is_empty() {
+        say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {:.3}±{:.3} {}", p.name, p.magnitude, p.uncertainty, p.unit)).collect::<Vec<_>>().join(", "));
+    }
     say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", d.gap_before_pct, d.gap_after_pct);
     if let Some(val) = &d.validation {
         say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, val.gap_before_pct, val.gap_after_pct);
