@@ -79,37 +79,24 @@ fn real_i3_winter_heating_is_found_as_accessory_power() {
     }
 }
 
-/// The split at the motor shaft on the real trips, calibrated on A22: the
-/// heating and the A/C are fitted behind the shaft within 25 % of the
-/// logged power on all five HVAC trips (measured 2026-12-15: A07 +6 %,
-/// B16 +12 %, B17 +18 %, B23 +8 %, B26 +7 %).
+/// The target for the HVAC trips, calibrated on A22 (the logs
+/// have the motor torque, so the heating and A/C are fitted behind the
+/// motor shaft): measured 2026-12-15, A07 +6 %, B16 +12 %, B17 +18 %,
+/// B23 +8 %, B26 +7 % of the logged power. Calibrated on A16 it is missed
+/// (−30 % to −62 %: A16 needs twice the others' motor loss for its torque;
+/// docs/diagnosis.md).
 #[test]
-fn real_i3_hvac_behind_the_motor_shaft_within_25_pct_of_the_logged_power() {
-    let Some(cal) = tum("TripA22") else { return };
-    let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
-    for (t, logged_kw) in [("TripA07", 1.33), ("TripB16", 1.45), ("TripB17", 1.27), ("TripB23", 1.94), ("TripB26", 1.20)] {
-        let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
-        assert!(d.verdict_effects.iter().any(|e| e == "accessory_power"), "{t}: {:?}", d.verdict_effects);
-        let kw = accessory_kw(&d).unwrap();
-        assert!((kw - logged_kw).abs() <= 0.25 * logged_kw, "{t}: {kw:.2} kW vs logged {logged_kw:.2} kW");
-    }
-}
-
-/// Known miss (docs/diagnosis.md): calibrated on A22, every accessory power
-/// is within 25 % (the test above), but on TripA07 the verdict names the
-/// road side's `headwind` first: its part of the battery gap (−3.0 MJ: the
-/// model needs more at the shaft on this highway trip than the torque
-/// shows) is a little larger than the A/C's (+3.0 MJ).
-#[test]
-#[ignore]
 fn real_i3_hvac_magnitude_within_25_pct_of_the_logged_power() {
-    let Some(cal) = tum("TripA22") else { return };
-    let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
-    for (t, logged_kw) in [("TripA07", 1.33), ("TripB16", 1.45), ("TripB17", 1.27), ("TripB23", 1.94), ("TripB26", 1.20)] {
-        let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
-        assert_eq!(d.verdict, "accessory_power", "{t}");
-        let kw = accessory_kw(&d).unwrap();
-        assert!((kw - logged_kw).abs() <= 0.25 * logged_kw, "{t}: {kw:.2} kW vs logged {logged_kw:.2} kW");
+    // Also from A15 (−2 % … +15 %) and A26 (−2 % … +12 %): 15 of the 20 single-trip combinations.
+    for c in ["TripA22", "TripA15", "TripA26"] {
+        let Some(cal) = tum(c) else { return };
+        let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
+        for (t, logged_kw) in [("TripA07", 1.33), ("TripB16", 1.45), ("TripB17", 1.27), ("TripB23", 1.94), ("TripB26", 1.20)] {
+            let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
+            assert_eq!(d.verdict, "accessory_power", "{t} from {c}");
+            let kw = accessory_kw(&d).unwrap();
+            assert!((kw - logged_kw).abs() <= 0.25 * logged_kw, "{t} from {c}: {kw:.2} kW vs logged {logged_kw:.2} kW");
+        }
     }
 }
 

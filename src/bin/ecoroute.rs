@@ -54,7 +54,7 @@ USAGE:
                     writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
                  [--seed N]
-  ecoroute diagnose-check [--quick] [--noise LEVEL] [--json]
+  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--json]
 
   synth writes a synthetic measured trip (CSV) of a BEV or conventional preset
   driving ROUTE, from an independent forward-facing 10 Hz simulation, with one
@@ -65,7 +65,9 @@ USAGE:
   diagnose-check runs the diagnosis over synthetic measured trips of the
   i3-2014 and camry-2018 (an independent forward simulation with one effect
   injected, or none, withheld from the diagnosis) and prints the confusion
-  matrix, magnitude errors and held-out gaps.
+  matrix, magnitude errors and held-out gaps; with --torque the i3's logs also
+  have the motor torque (as the TU Munich logs do), so its diagnoses split the
+  gap at the motor shaft.
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -122,6 +124,7 @@ struct Args {
     calibrate_track: Vec<String>,
     validate_track: Option<String>,
     quick: bool,
+    torque: bool,
     noise: Option<f64>,
     inject: Option<String>,
     seed: Option<f64>,
@@ -161,6 +164,7 @@ fn run() -> Result<(), Failure> {
             Long("calibrate-track") => a.calibrate_track.extend(p.values()?.map(|v| v.to_string_lossy().to_string())),
             Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
             Long("quick") => a.quick = true,
+            Long("torque") => a.torque = true,
             Long("inject") => a.inject = Some(p.value()?.to_string_lossy().to_string()),
             Long("seed") => a.seed = Some(number("--seed", p.value()?)?),
             Long("noise") => a.noise = Some(number("--noise", p.value()?)?),
@@ -493,7 +497,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         Err(_) => 0,
         Ok(s) => s.trim().parse().map_err(|_| Error::input(SEED_OFFSET, format!("expected a whole number of at least 0, got `{s}`")))?,
     };
-    let r = diagnosis::check::run_seeded(&["i3-2014", "camry-2018"], noise, a.quick, offset)?;
+    let r = diagnosis::check::run_with(&["i3-2014", "camry-2018"], noise, a.quick, offset, a.torque)?;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
         return Ok(());

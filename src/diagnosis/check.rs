@@ -178,13 +178,20 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckR
 /// Method work is tuned on other offsets than the reported set (0); the CLI
 /// takes it from `ECOROUTE_CHECK_SEED_OFFSET`.
 pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> Result<CheckReport> {
+    run_with(vehicle_ids, noise_level, quick, offset, false)
+}
+
+/// [`run_seeded`], with `torque`: the BEV's logs (calibration drive and test
+/// trips) also have the motor torque, as the TU Munich logs do, so its
+/// diagnoses split the gap at the motor shaft (`super::shaft`).
+pub fn run_with(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64, torque: bool) -> Result<CheckReport> {
     let noise = Noise { level: noise_level };
     let mut cases = Vec::new();
     let mut calibrations = Vec::new();
     for (vi, id) in vehicle_ids.iter().enumerate() {
         let spec = crate::presets::preset(id)?;
         let v = Vehicle::from_spec(&spec)?;
-        let car = SynthCar::from_spec(&spec)?;
+        let car = SynthCar { log_motor_torque: torque, ..SynthCar::from_spec(&spec)? };
         let winter = SynthCar { ambient_c: Some(HEATER_DAY_C), ..car.clone() };
         let bev = v.engine.is_none();
         let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, offset + 1000 + vi as u64);
@@ -208,12 +215,8 @@ pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u
 fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, seed: u64) -> Result<CaseResult> {
     let d = diagnose(adj, &trip_of(st)?, None)?;
     let injected = st.injection.name().to_string();
-    let chosen = d.effects.iter().find(|e| {
-        let names: Vec<&str> = e.params.iter().map(|p| p.name.as_str()).collect();
-        names.len() == d.verdict_effects.len() && d.verdict_effects.iter().all(|v| names.contains(&v.as_str()))
-    });
     let fitted_magnitude = if d.verdict == injected {
-        chosen.and_then(|e| e.params.iter().find(|p| p.name == injected)).map(|p| p.magnitude)
+        d.verdict_params.iter().find(|p| p.name == injected).map(|p| p.magnitude)
     } else {
         None
     };

@@ -227,27 +227,24 @@ pub struct Combined {
     pub heldout_sim: Vec<f64>,
 }
 
-/// The effects chosen on either side, the side with the larger part of the
-/// battery gap first; None when neither side chose one (the whole-gap
-/// diagnosis then stands: within the noise, or not explained).
+/// The verdict when the powertrain side chose an effect: behind the shaft
+/// the log measures the powertrain itself (the torque has whatever the road
+/// did), so an accessory load or a motor map found there is the verdict.
+/// An effect the road side chose comes second (its part of the gap is in
+/// front of the shaft) and is in the held-out gap, but never the verdict:
+/// in front of the shaft the whole-gap fit, with its calibration's
+/// discrepancy term, drift whitening and noise band, tells road effects
+/// apart better (on the generator's i3 with the torque logged, letting the
+/// road side give the verdict called 7 of 18 headwind trips and 5 of 18
+/// tyre trips right, against 15 and 11 for the whole-gap fit). None when
+/// the powertrain side chose nothing: the whole-gap diagnosis stands.
 pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selection, pt: &Selection) -> Option<Combined> {
-    let mut sides: Vec<(f64, &str, &Selection, &ShaftSide)> = Vec::new();
-    if pt.chosen.is_some() {
-        sides.push((sp.powertrain_part_kj.abs(), "powertrain side", pt, &sp.powertrain));
-    }
-    if road.chosen.is_some() {
-        sides.push((sp.road_part_kj.abs(), "road side", road, &sp.road));
-    }
-    if sides.is_empty() {
-        return None;
-    }
-    sides.sort_by(|a, b| b.0.total_cmp(&a.0));
-    fn chosen(sel: &Selection) -> &super::fit::Candidate {
-        &sel.ranked[sel.chosen.unwrap_or(0)]
-    }
+    pt.chosen?;
+    let sides: Vec<(&Selection, &ShaftSide)> = [(pt, &sp.powertrain), (road, &sp.road)].into_iter().filter(|(sel, _)| sel.chosen.is_some()).collect();
+    let chosen = |sel: &Selection| sel.chosen.map(|i| sel.ranked[i].clone());
     let mut effects = Vec::new();
     let mut params = Vec::new();
-    for (_, _, _, side) in &sides {
+    for (_, side) in &sides {
         effects.extend(side.verdict_effects.iter().cloned());
         params.extend(side.effects.first().map(|r| r.params.clone()).unwrap_or_default());
     }
@@ -257,8 +254,7 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
     let mut heldout = vec![0.0; data.measured_j.len()];
     for k in 0..data.n_folds() {
         let mut eff: Vec<(EffectKind, f64)> = Vec::new();
-        for (_, _, sel, _) in &sides {
-            let c = chosen(sel);
+        for c in sides.iter().filter_map(|(sel, _)| chosen(sel)) {
             let vals = c.fold_values.get(k).cloned().unwrap_or_else(|| c.params.iter().map(|p| p.value).collect());
             eff.extend(c.params.iter().map(|p| p.effect).zip(vals));
         }
@@ -276,8 +272,7 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
         part("powertrain side", sp.powertrain_part_kj, &sp.powertrain),
         part("road side", sp.road_part_kj, &sp.road)
     );
-    let ties = sides[0].3.verdict_ties.clone();
-    Some(Combined { verdict: sides[0].3.verdict.clone(), effects, params, reason, ties, heldout_sim: heldout })
+    Some(Combined { verdict: sp.powertrain.verdict.clone(), effects, params, reason, ties: sp.powertrain.verdict_ties.clone(), heldout_sim: heldout })
 }
 
 #[cfg(test)]
