@@ -330,6 +330,10 @@ pub struct CompactTrip {
     /// Fuel power, 10 W; empty if not measured.
     #[serde(default)]
     pub fuel_dw: Vec<i64>,
+    /// Motor torque, 0.1 N·m (the mean over each second); empty if not
+    /// measured. Kept so a link's diagnosis splits the gap at the shaft too.
+    #[serde(default)]
+    pub torque_dnm: Vec<i64>,
 }
 
 /// Most samples of a compact trip (a day of 1 Hz driving).
@@ -343,7 +347,7 @@ impl CompactTrip {
         if !(3..=MAX_COMPACT_SAMPLES).contains(&n) {
             return Err(Error::input(&ctx, format!("expected 3 to {MAX_COMPACT_SAMPLES} samples, got {n}")));
         }
-        for (what, col) in [("grade_cpct", &self.grade_cpct), ("battery_dw", &self.battery_dw), ("fuel_dw", &self.fuel_dw)] {
+        for (what, col) in [("grade_cpct", &self.grade_cpct), ("battery_dw", &self.battery_dw), ("fuel_dw", &self.fuel_dw), ("torque_dnm", &self.torque_dnm)] {
             if !col.is_empty() && col.len() != n {
                 return Err(Error::field(&ctx, what, format!("{} values for {n} samples", col.len())));
             }
@@ -358,6 +362,9 @@ impl CompactTrip {
         if !self.fuel_dw.is_empty() {
             out += ",fuel_power_kw";
         }
+        if !self.torque_dnm.is_empty() {
+            out += ",motor_torque_nm";
+        }
         out.push('\n');
         for k in 0..n {
             out += &format!("{k},{},{}", self.speed_cmps[k] as f64 / 100.0, self.grade_cpct.get(k).copied().unwrap_or(0) as f64 / 100.0);
@@ -366,6 +373,9 @@ impl CompactTrip {
             }
             if !self.fuel_dw.is_empty() {
                 out += &format!(",{}", self.fuel_dw[k] as f64 / 100.0);
+            }
+            if !self.torque_dnm.is_empty() {
+                out += &format!(",{}", self.torque_dnm[k] as f64 / 10.0);
             }
             out.push('\n');
         }
@@ -379,16 +389,16 @@ impl CompactTrip {
         let (t_route, v_route) = data.route.to_time_series();
         let grade: Vec<f64> = trip.grade_series_pct(crate::diagnosis::trip::GRADE_WINDOW_M);
         let t_raw: Vec<f64> = trip.time_s.iter().map(|t| t - trip.time_s[0]).collect();
-        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new() };
+        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new() };
         // Mean power over each second of the measured channel(s), so the
         // energy is kept; speed and grade as the model drove them.
-        let per_second = |series: &[f64]| -> Vec<i64> {
+        let per_second = |series: &[f64], unit: f64| -> Vec<i64> {
             let cum = crate::diagnosis::trip::cumulative(&t_raw, series);
             (0..=end).map(|k| {
                 let (a, b) = ((k as f64 - 0.5).max(0.0), (k as f64 + 0.5).min(end as f64));
                 let e = crate::diagnosis::trip::interp(&t_raw, &cum, b) - crate::diagnosis::trip::interp(&t_raw, &cum, a);
                 let dt = (b - a).max(1e-9);
-                (e / dt / 10.0).round() as i64
+                (e / dt / unit).round() as i64
             }).collect()
         };
         for k in 0..=end {
@@ -397,11 +407,14 @@ impl CompactTrip {
             c.grade_cpct.push((crate::diagnosis::trip::interp(&t_raw, &grade, t) * 100.0).round() as i64);
         }
         if let Some(b) = &trip.battery_power_w {
-            c.battery_dw = per_second(b);
+            c.battery_dw = per_second(b, 10.0);
         }
         if let Some(f) = &trip.fuel {
             let w = crate::diagnosis::trip::fuel_power_w(f, v).ok_or_else(|| Error::input(&trip.file, "fuel measured but the vehicle has no engine"))?;
-            c.fuel_dw = per_second(&w);
+            c.fuel_dw = per_second(&w, 10.0);
+        }
+        if let Some(tq) = &trip.motor_torque_nm {
+            c.torque_dnm = per_second(tq, 0.1);
         }
         Ok(c)
     }

@@ -280,6 +280,28 @@ fn a_compact_trip_round_trips_through_its_csv() {
 }
 
 #[test]
+fn a_compact_trip_keeps_the_motor_torque_and_so_the_split() {
+    // The e2e fixture: the generator's i3 with its torque logged, at 1 Hz.
+    let v = vehicle("i3-2014");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/e2e/fixtures");
+    let read = |f: &str| measured::parse(f, &std::fs::read_to_string(dir.join(f)).unwrap()).unwrap();
+    let trip = read("i3-town1-heater-2500w-torque.csv");
+    let c = ecoroute::api::CompactTrip::from_trip(&trip, &v).unwrap();
+    assert_eq!(c.torque_dnm.len(), c.speed_cmps.len());
+    let copy = measured::parse("copy.csv", &c.to_csv().unwrap()).unwrap();
+    let tq = copy.motor_torque_nm.as_ref().expect("the copy has the torque");
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    assert!((mean(tq) - mean(trip.motor_torque_nm.as_ref().unwrap())).abs() < 0.5, "mean torque kept within 0.5 N·m");
+    let (adj, _) = ecoroute::diagnosis::calibrate(&v, &read("i3-hwfet-calibration-torque.csv")).unwrap();
+    let a = diagnose(&adj, &trip, None).unwrap();
+    let b = diagnose(&adj, &copy, None).unwrap();
+    let (sa, sb) = (a.shaft.unwrap(), b.shaft.unwrap());
+    assert_eq!((sa.powertrain.verdict.as_str(), sb.powertrain.verdict.as_str()), ("accessory_power", "accessory_power"));
+    let (wa, wb) = (sa.powertrain.effects[0].magnitude, sb.powertrain.effects[0].magnitude);
+    assert!((wa - wb).abs() < 0.02 * wa, "{wa} W from the log, {wb} W from its copy");
+}
+
+#[test]
 fn every_preset_round_trips_through_its_json() {
     for spec in presets::all().unwrap() {
         let text = serde_json::to_string_pretty(&spec).unwrap();

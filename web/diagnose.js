@@ -353,7 +353,27 @@ export class DiagnosisView {
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
     return el('div', { class: cls },
       el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),
+      (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: 'Fitted: ' }), d.verdict_params.map((p) => `${p.name} ${paramText(p)}`).join('; ')) : null,
       el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }));
+  }
+
+  /** The gap split at the motor shaft (a BEV log with its motor torque): both sides, and each side's candidates. */
+  shaftBlock(s) {
+    const row = (label, side, part) => el('tr', { dataset: { side: label } },
+      el('th', { scope: 'row', text: label === 'road' ? 'Road side: motor shaft energy (logged torque × speed)' : 'Powertrain side: battery energy on the logged shaft power' }),
+      el('td', { text: fix(side.measured_kj, 0) }),
+      el('td', { text: fix(side.simulated_kj, 0) }),
+      el('td', { text: pct(side.gap_before_pct) }),
+      el('td', { text: fix(part, 0) }),
+      el('td', {}, el('strong', { class: 'side-verdict', text: side.verdict }), side.effects.length && side.verdict_effects.length ? el('span', { class: 'muted', text: ` ${side.effects[0].params.map((p) => paramText(p)).join(', ')}` }) : null),
+      el('td', { text: pct(side.gap_after_pct) }));
+    const details = (label, side) => el('details', { class: 'shaft-side' }, el('summary', { text: `${label} candidates` }), this.candidatesTable(side.effects, side.verdict_effects, side.verdict_ties || []));
+    return el('div', { dataset: { testid: 'shaft' } },
+      el('p', { class: 'muted small-text', text: 'The log has the motor torque, so the gap is cut where the road ends: in front of the shaft, road load, mass, wind, tyres and regen; behind it, motor losses and accessories, fitted on the logged shaft power and so free of the road’s uncertainty. Energies in kJ; the two parts add up to the battery gap. An effect found behind the shaft is the verdict; one found in front of it comes second.' }),
+      el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table' },
+        el('thead', {}, el('tr', {}, ['Side', 'Measured', 'Model', 'Gap', 'Part of the battery gap', 'Verdict', 'Gap after (held-out)'].map((c) => el('th', { scope: 'col', text: c })))),
+        el('tbody', {}, row('road', s.road, s.road_part_kj), row('powertrain', s.powertrain, s.powertrain_part_kj)))),
+      details('Road side', s.road), details('Powertrain side', s.powertrain));
   }
 
   energyCards(d) {
@@ -396,7 +416,8 @@ export class DiagnosisView {
         { name: 'measured − corrected model', color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
       ] })));
     add(box, el('h3', { text: 'Where the gap is' }), this.whereTable(d));
-    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
+    if (d.shaft) add(box, el('h3', { text: 'Split at the motor shaft' }), this.shaftBlock(d.shaft));
+    add(box, el('h3', { text: d.shaft ? 'Candidate effects for the whole gap (best first)' : 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
       el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds || 'several'} folds of the ${d.n_windows || w.end_time_s.length} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.` }));
     this.extras(box, d);
   }
@@ -454,6 +475,7 @@ export class DiagnosisView {
         // Stages apply in turn: an effect fitted again later acts on top of its first fit.
         c.effects.length ? c.effects.map((p, i) => `${p.name} ${paramText(p)}${p.at_bound ? ' (at bound)' : ''}${c.effects.slice(0, i).some((q) => q.name === p.name) ? ' on top of the first' : ''}`).join('; ') : 'no effect needed',
         ` — gap on that trip ${pct(c.gap_before_pct)} → ${pct(c.gap_after_pct)} (its noise: ±${num(Math.abs(c.noise_gap_pct), 1)} %). The diagnosis above starts from the calibrated car.`));
+      if (c.shaft_effects?.length) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'calibration-shaft' } }, el('strong', { text: 'For the split at the motor shaft: ' }), c.shaft_effects.map((p) => `${p.name} ${paramText(p)}${p.at_bound ? ' (at bound)' : ''}`).join('; '), '.'));
       if (c.notes?.length) lines.push(el('ul', { class: 'diag-extra-notes', dataset: { testid: 'calibration-notes' } }, c.notes.map((n) => el('li', { text: n }))));
     }
     if (d.validation) {

@@ -52,7 +52,7 @@ USAGE:
   log has none.
   ecoroute pair --measured LOG --track GPX
                     writes the paired trip as the CSV that diagnose reads
-  ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL]
+  ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL] [--torque]
                  [--seed N]
   ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--json]
 
@@ -61,7 +61,8 @@ USAGE:
   effect injected: accessory_power=W, mass=KG, headwind=MPS, regen_fraction=F,
   rolling_resistance=FACTOR, aero_drag=FACTOR or cold_start=AMBIENT_C;
   --set glider.ambient_c=C drives it on a day at C °C (default 24 °C for a BEV,
-  22 °C for a conventional car; the log's ambient_c column says it).
+  22 °C for a conventional car; the log's ambient_c column says it); --torque
+  adds a BEV's motor torque column (motor_torque_nm).
   diagnose-check runs the diagnosis over synthetic measured trips of the
   i3-2014 and camry-2018 (an independent forward simulation with one effect
   injected, or none, withheld from the diagnosis) and prints the confusion
@@ -520,7 +521,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
 fn cmd_synth(a: &Args) -> Result<(), Failure> {
     use ecoroute::synth::{self, Injection, Noise, SynthCar, Target};
     let spec = vehicle_spec(a)?;
-    let car = SynthCar::from_spec(&spec)?;
+    let car = SynthCar { log_motor_torque: a.torque, ..SynthCar::from_spec(&spec)? };
     let [route] = a.routes.as_slice() else {
         return Err(Failure::Usage("synth needs exactly one --route FILE".into()));
     };

@@ -429,6 +429,10 @@ const CALIB = path.join(FIX, 'i3-hwfet-calibration.csv');
 // reduced to 1 Hz): chosen together with CALIB, the two are joined and calibrated on together.
 const CALIB_TOWN = path.join(FIX, 'i3-town1-calibration.csv');
 const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
+// Logs with the motor torque, as the TU Munich i3 logs have it: `ecoroute synth --torque` i3-2014, Town 1
+// with accessory_power=2500 (seed 21) and HWFET without an effect (seed 22), reduced to 1 Hz (fixtures/to1hz.py).
+const TORQUE_TRIP = path.join(FIX, 'i3-town1-heater-2500w-torque.csv');
+const TORQUE_CALIB = path.join(FIX, 'i3-hwfet-calibration-torque.csv');
 // ecoroute synth i3-2014, Bypass 1 (steady 45 mph), rolling_resistance=1.3, seed 11, reduced to 1 Hz:
 // at one steady speed extra tyre drag and a headwind are the same constant force. (Seed 7 tied until
 // the model drove at the logged ambient; then headwind scored 6 % better than rolling resistance, just
@@ -549,6 +553,42 @@ test('a battery log and the GPX track of the same trip, chosen together, are dia
   await fresh.waitForFunction(() => /this is a GPX track, not a CSV log/.test(document.body.textContent));
   assert.match(await fresh.textContent('body'), /i3-udds-heater-track\.gpx: line 1: this is a GPX track/);
   await ctx2.close();
+});
+
+test('a log with the motor torque: the gap split at the shaft, the heater behind it, kept through the link', async (t) => {
+  const ctx0 = await context();
+  const page = await open(ctx0);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  await diagnoseUpload(page, 'i3-2014', TORQUE_TRIP, TORQUE_CALIB);
+  assert.equal(await errorText(page), '');
+  assert.equal(await verdictName(page), 'accessory_power');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  t.diagnostic(fitted);
+  const w = number(fitted.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  assert.ok(Math.abs(w - 2500) <= 0.05 * 2500, `${w} W behind the shaft (2500 W injected)`);
+  const split = page.locator('[data-testid=shaft]');
+  assert.equal(await split.locator('tr[data-side]').count(), 2);
+  const side = (name) => split.locator(`tr[data-side=${name}] .side-verdict`).textContent();
+  assert.equal(await side('powertrain'), 'accessory_power');
+  // the split's own calibration is shown with the calibration
+  assert.match(await page.textContent('[data-testid=calibration-shaft]'), /motor_efficiency .* accessory_power/);
+  // the side's candidates open
+  await split.locator('details.shaft-side summary').nth(1).click();
+  assert.ok(await split.locator('details.shaft-side').nth(1).locator('[data-testid=candidates] tbody tr').count() >= 2);
+  await shot(page, '17-diagnosis-shaft-split');
+  const link = await shareUrl(page);
+  t.diagnostic(`link with the torque: ${link.length} characters`);
+  assert.ok(link.length <= 16384);
+  await ctx0.close();
+  // a fresh page from the link: the 1 Hz copy keeps the torque, so the split is there again
+  const ctx = await context();
+  const fresh = await open(ctx, link.slice(server.url.length));
+  await diagDone(fresh);
+  assert.equal(await errorText(fresh), '');
+  assert.equal(await verdictName(fresh), 'accessory_power');
+  assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side]').count(), 2);
+  assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side=powertrain] .side-verdict').textContent(), 'accessory_power');
+  await ctx.close();
 });
 
 test('a trip that cannot tell two effects apart says so: the tie is marked in the candidates', async (t) => {
