@@ -643,7 +643,17 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     // (Table 3-4's standard motor, Table 3-9's engine; 4.4 shows the Leaf's
     // motor far better than the standard coefficients), fitted jointly.
     let constants = powertrain_constants(v);
-    if constants.len() == 2 {
+    // With a motor torque (a BEV's), each constant is fitted on what it
+    // governs instead: the road load, regen fraction on the shaft, the motor
+    // loss and base load behind it (`shaft::calibrate`); the battery stages
+    // below then add what is still missing.
+    let shaft_cal = shaft::calibrate(trip, &data, &Adjusted::new(v));
+    if let Some((s, reports)) = &shaft_cal {
+        let base = fit::baseline(&WithFixed { inner: &data, post: Vec::new() }, v);
+        gap_before = Some(gap_pct(m_sum, base.full_sim.iter().sum()));
+        params.extend(reports.iter().cloned());
+        adj = s.clone();
+    } else if constants.len() == 2 {
         let wrapped = WithFixed { inner: &data, post: Vec::new() };
         let fuel = fuel_kj(&data, &adj);
         let fit1 = |e: EffectKind| fit::fit_single(&wrapped, v, e, e.bounds(v, fuel), e.neutral(v));
@@ -698,7 +708,7 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     adj.drift = noise::DriftNoise::estimate(&resid, trip::WINDOW_S);
     // The split's own constants, on the shaft and the battery, when the
     // trip has a motor torque.
-    let shaft_effects = shaft::calibrate(trip, &data, &Adjusted::new(v)).map(|(s, reports)| {
+    let shaft_effects = shaft_cal.map(|(s, reports)| {
         adj.shaft = Some(Box::new(s));
         reports
     });
