@@ -101,7 +101,7 @@ fn real_i3_hvac_magnitude_within_25_pct_of_the_logged_power() {
 }
 
 /// Known miss (docs/diagnosis.md): calibrated on A22, A26 stays within 5 %
-/// (−0.3 %) but A16 is 8.8 % above and A15 14.1 % below the model (A15 is
+/// (−1.1 %) but A16 is 8.7 % above and A15 14.6 % below the model (A15 is
 /// below it from every calibration trip; the split at the motor shaft puts
 /// that in front of the shaft: 15–26 % less at the shaft than the road load
 /// calibrated on the other trips).

@@ -643,17 +643,14 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     // (Table 3-4's standard motor, Table 3-9's engine; 4.4 shows the Leaf's
     // motor far better than the standard coefficients), fitted jointly.
     let constants = powertrain_constants(v);
-    // With a motor torque (a BEV's), each constant is fitted on what it
-    // governs instead: the road load, regen fraction on the shaft, the motor
-    // loss and base load behind it (`shaft::calibrate`); the battery stages
-    // below then add what is still missing.
+    // (With a motor torque, starting the whole-gap calibration from the
+    // split's constants, each fitted on what it governs, was tried: 4 of 12
+    // summer transfers within 5 % instead of 3, but on the generator's i3
+    // with the torque logged 60.6 % identified instead of 63.3 %, tyres
+    // 6/18 instead of 11/18, headwind magnitudes 17 % off instead of 5 %:
+    // not adopted. The split keeps its own constants, `adj.shaft`.)
     let shaft_cal = shaft::calibrate(trip, &data, &Adjusted::new(v));
-    if let Some((s, reports)) = &shaft_cal {
-        let base = fit::baseline(&WithFixed { inner: &data, post: Vec::new() }, v);
-        gap_before = Some(gap_pct(m_sum, base.full_sim.iter().sum()));
-        params.extend(reports.iter().cloned());
-        adj = s.clone();
-    } else if constants.len() == 2 {
+    if constants.len() == 2 {
         let wrapped = WithFixed { inner: &data, post: Vec::new() };
         let fuel = fuel_kj(&data, &adj);
         let fit1 = |e: EffectKind| fit::fit_single(&wrapped, v, e, e.bounds(v, fuel), e.neutral(v));
