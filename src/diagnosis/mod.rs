@@ -732,22 +732,32 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     // diagnosed on its own; an effect found on either side is the verdict.
     let shaft_adj = adj.shaft.as_deref().unwrap_or(adj);
     let split = shaft::split(trip, &data, shaft_adj);
+    let mut split_steps = None;
     if let Some((sp, road_sel, pt_sel)) = &split {
         if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
+            split_steps = Some(c.step_energies(&data, shaft_adj));
             corrected = c.heldout_sim;
             verdict = (c.verdict, c.effects, c.reason, c.ties);
             verdict_params = c.params;
         }
     }
     let gap_after_pct = gap_pct(m_sum, corrected.iter().sum());
-    // Where: step residuals before and with the chosen effect (all-data fit).
+    // Where: step residuals before and with the chosen effect (all-data fit),
+    // and held out; from the split's model when the split gave the verdict.
     let mut post = adj.post.clone();
     let (trace, e0) = data.step_energies(&adj.vehicle, &post);
     let after = adj.with(&chosen);
     post = after.post.clone();
-    let (_, e1) = data.step_energies(&after.vehicle, &post);
-    let e_heldout = heldout_steps(&data, adj, &trace, &sel).unwrap_or_else(|| e1.clone());
-    let where_ = shares(&data, &trace, &e0, &e1, &e_heldout);
+    let where_ = match &split_steps {
+        // Before: the model as the whole gap sees it (as `simulated_kj`);
+        // after: the split's model with its effects (as `corrected_kj`).
+        Some((s1, sh)) => shares(&data, &trace, &e0, s1, sh),
+        None => {
+            let (_, e1) = data.step_energies(&after.vehicle, &post);
+            let e_heldout = heldout_steps(&data, adj, &trace, &sel).unwrap_or_else(|| e1.clone());
+            shares(&data, &trace, &e0, &e1, &e_heldout)
+        }
+    };
     let end_distance_m = data.edges_s[1..].iter().map(|&t| {
         let i = trace.partition_point(|s| s.time_s < t);
         trace.get(i.min(trace.len().saturating_sub(1))).map_or(0.0, |s| s.distance_m)

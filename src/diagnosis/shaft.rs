@@ -227,6 +227,36 @@ pub struct Combined {
     /// Battery energy per window of the whole model with both sides'
     /// effects, each window's from the values fitted without its fold, J.
     pub heldout_sim: Vec<f64>,
+    /// The effects with their values fitted on all windows, and per fold
+    /// (fitted without it), on the split's vehicle.
+    pub effects_all: Vec<(EffectKind, f64)>,
+    pub effects_by_fold: Vec<Vec<(EffectKind, f64)>>,
+}
+
+impl Combined {
+    /// Battery energy per step of the whole model with the effects (all
+    /// windows), and with them held out (each step from the values fitted
+    /// without its window's fold), J: for the shares.
+    pub fn step_energies(&self, data: &TripData, adj: &Adjusted) -> (Vec<f64>, Vec<f64>) {
+        let base = plain(data);
+        let (trace, _) = base.step_energies(&adj.vehicle, &adj.post);
+        let run = |eff: &[(EffectKind, f64)]| {
+            let a = adj.with(eff);
+            base.step_energies(&a.vehicle, &a.post).1
+        };
+        let e1 = run(&self.effects_all);
+        let per_fold: Vec<Vec<f64>> = self.effects_by_fold.iter().map(|e| run(e)).collect();
+        let heldout = trace
+            .iter()
+            .enumerate()
+            .map(|(i, st)| {
+                let mid = st.time_s - 0.5 * st.dt_s;
+                let w = data.edges_s.partition_point(|&e| e <= mid).saturating_sub(1).min(data.fold.len().saturating_sub(1));
+                per_fold.get(data.fold.get(w).copied().unwrap_or(0)).and_then(|v| v.get(i)).copied().unwrap_or(e1.get(i).copied().unwrap_or(0.0))
+            })
+            .collect();
+        (e1, heldout)
+    }
 }
 
 /// The verdict when the powertrain side chose an effect: behind the shaft
@@ -254,12 +284,15 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
     // values fitted without fold k.
     let base = plain(data);
     let mut heldout = vec![0.0; data.measured_j.len()];
+    let effects_all: Vec<(EffectKind, f64)> = sides.iter().filter_map(|(sel, _)| chosen(sel)).flat_map(|c| c.effects()).collect();
+    let mut effects_by_fold = Vec::new();
     for k in 0..data.n_folds() {
         let mut eff: Vec<(EffectKind, f64)> = Vec::new();
         for c in sides.iter().filter_map(|(sel, _)| chosen(sel)) {
             let vals = c.fold_values.get(k).cloned().unwrap_or_else(|| c.params.iter().map(|p| p.value).collect());
             eff.extend(c.params.iter().map(|p| p.effect).zip(vals));
         }
+        effects_by_fold.push(eff.clone());
         let a = adj.with(&eff);
         let sim = base.simulate(&a.vehicle, &a.post);
         for (i, f) in data.fold.iter().enumerate() {
@@ -274,7 +307,7 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
         part("powertrain side", sp.powertrain_part_kj, &sp.powertrain),
         part("road side", sp.road_part_kj, &sp.road)
     );
-    Some(Combined { verdict: sp.powertrain.verdict.clone(), effects, params, reason, ties: sp.powertrain.verdict_ties.clone(), heldout_sim: heldout })
+    Some(Combined { verdict: sp.powertrain.verdict.clone(), effects, params, reason, ties: sp.powertrain.verdict_ties.clone(), heldout_sim: heldout, effects_all, effects_by_fold })
 }
 
 #[cfg(test)]
@@ -320,6 +353,11 @@ mod tests {
         assert_eq!(d.verdict, "accessory_power", "{}", d.verdict_reason);
         assert!((d.verdict_params[0].magnitude - w).abs() < 1e-9);
         eprintln!("heater: {w:.0} W; parts road {:.0} kJ, powertrain {:.0} kJ", s.road_part_kj, s.powertrain_part_kj);
+        // The regimes' gaps shrink with the split's model, held out.
+        let regimes: Vec<_> = d.where_.iter().filter(|r| r.group == "regime").collect();
+        let before: f64 = regimes.iter().map(|r| r.residual_kj.abs()).sum();
+        let after: f64 = regimes.iter().map(|r| r.residual_after_heldout_kj.abs()).sum();
+        assert!(after < 0.25 * before, "regime gaps {before:.0} kJ -> {after:.0} kJ held out");
         // Most of the heater's battery energy is on the powertrain side.
         assert!(s.powertrain_part_kj > 4.0 * s.road_part_kj.abs(), "{} vs {}", s.powertrain_part_kj, s.road_part_kj);
 
