@@ -733,9 +733,11 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     let shaft_adj = adj.shaft.as_deref().unwrap_or(adj);
     let split = shaft::split(trip, &data, shaft_adj);
     let mut split_steps = None;
+    let mut split_effects = None;
     if let Some((sp, road_sel, pt_sel)) = &split {
         if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
             split_steps = Some(c.step_energies(&data, shaft_adj));
+            split_effects = Some(c.effects_all.clone());
             corrected = c.heldout_sim;
             verdict = (c.verdict, c.effects, c.reason, c.ties);
             verdict_params = c.params;
@@ -779,7 +781,15 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             // One run before and one with the effect: the totals (over the
             // windows, as every fit counts them) and the regimes from them.
             let (trace2, v0) = d2.step_energies(&adj.vehicle, &adj.post);
-            let (_, v1) = d2.step_energies(&after.vehicle, &after.post);
+            // With the split's verdict, its effects on its own vehicle (the
+            // whole model without the calibration's battery terms).
+            let v1 = match &split_effects {
+                Some(eff) => {
+                    let a = shaft_adj.with(eff);
+                    TripData { discrepancy: None, drift: None, ..d2.clone() }.step_energies(&a.vehicle, &a.post).1
+                }
+                None => d2.step_energies(&after.vehicle, &after.post).1,
+            };
             let s_before: f64 = d2.windows_from_steps(&trace2, &v0).iter().sum();
             let s_after: f64 = d2.windows_from_steps(&trace2, &v1).iter().sum();
             let by_regime = shares(&d2, &trace2, &v0, &v1, &v1).into_iter().filter(|s| s.group == "regime").collect();

@@ -345,7 +345,11 @@ mod tests {
         let town1 = &targets[2];
         let hwfet = &targets[1];
         let heater = trip(&car, town1, Injection::AccessoryPower { watts: 2500.0 }, 7);
-        let d = diagnose(&adj, &heater, None).unwrap();
+        // A second heater trip of the car (UDDS) to carry the effect to.
+        let other = trip(&car, &targets[0], Injection::AccessoryPower { watts: 2500.0 }, 9);
+        let d = diagnose(&adj, &heater, Some(&other)).unwrap();
+        let val = d.validation.as_ref().unwrap();
+        assert!(val.gap_after_pct.abs() < 0.25 * val.gap_before_pct.abs(), "validation {:+.1} -> {:+.1}", val.gap_before_pct, val.gap_after_pct);
         let s = d.shaft.as_ref().expect("a split");
         assert_eq!(s.powertrain.verdict, "accessory_power", "{}", s.powertrain.verdict_reason);
         let w = s.powertrain.effects[0].magnitude;
