@@ -572,9 +572,16 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   assert.equal(await side('powertrain'), 'accessory_power');
   // the split's own calibration is shown with the calibration
   assert.match(await page.textContent('[data-testid=calibration-shaft]'), /motor_efficiency .* accessory_power/);
-  // the side's candidates open
+  // the sides' candidates open; each lists only what acts on its side
+  await split.locator('details.shaft-side summary').nth(0).click();
   await split.locator('details.shaft-side summary').nth(1).click();
-  assert.ok(await split.locator('details.shaft-side').nth(1).locator('[data-testid=candidates] tbody tr').count() >= 2);
+  const listed = (k) => split.locator('details.shaft-side').nth(k).locator('[data-testid=candidates] tbody tr').evaluateAll((trs) => trs.map((tr) => tr.dataset.effect));
+  const road = await listed(0);
+  const behind = await listed(1);
+  t.diagnostic(`road side: ${road.join(', ')}; powertrain side: ${behind.join(', ')}`);
+  assert.ok(road.length >= 2 && !road.includes('accessory_power'), road.join(', '));
+  assert.equal(behind[0], 'accessory_power');
+  assert.ok(!behind.some((e) => ['mass', 'headwind', 'rolling_resistance', 'aero_drag'].includes(e)), behind.join(', '));
   await shot(page, '17-diagnosis-shaft-split');
   const link = await shareUrl(page);
   t.diagnostic(`link with the torque: ${link.length} characters`);
