@@ -513,6 +513,62 @@ fn drawn_profile() -> impl Strategy<Value = Profile> {
         .prop_map(|(stretches, accel_mps2, decel_mps2)| Profile { name: "drawn".into(), stretches, accel_mps2, decel_mps2 })
 }
 
+/// Property 6's checks on one profile (also replayed on the cases CI found).
+fn check_drawn_profile(p: &Profile) -> Result<(), TestCaseError> {
+    let r = p.to_route();
+    prop_assert!(r.is_ok(), "{:?}", r.err());
+    let r = r.unwrap();
+    let a_max = p.accel_mps2.unwrap_or(1.0).max(p.decel_mps2.unwrap_or(1.5));
+    let mut ends = vec![0.0];
+    for s in &p.stretches {
+        ends.push(ends.last().unwrap() + s.length_m);
+    }
+    let total = *ends.last().unwrap();
+    prop_assert!((r.total_distance_m() - total).abs() <= 1e-9 * total, "{} vs {total}", r.total_distance_m());
+    prop_assert_eq!(r.nodes.first().unwrap().speed_mps, 0.0);
+    prop_assert_eq!(r.nodes.last().unwrap().speed_mps, 0.0);
+    for w in r.nodes.windows(2) {
+        if w[1].distance_m == w[0].distance_m {
+            continue;
+        }
+        // The stretch holding this segment (by its midpoint).
+        let mid = 0.5 * (w[0].distance_m + w[1].distance_m);
+        let k = ends.partition_point(|&e| e <= mid).clamp(1, p.stretches.len()) - 1;
+        let limit = p.stretches[k].speed_limit_mps;
+        let tol = 1e-9 + 1e-12 * limit;
+        prop_assert!(w[0].speed_mps <= limit + tol && w[1].speed_mps <= limit + tol,
+            "stretch {k} (limit {limit}): {} -> {} m/s at {} m", w[0].speed_mps, w[1].speed_mps, w[0].distance_m);
+        let s = segment(&w[0], &w[1]);
+        // a = Δ(v²)/(2·dx): on a millimetre segment far along the route
+        // the rounding of the two distances (a few ulps of ~km) is a
+        // relative error of ε·x/dx in a (CI found 1.2e-9 over 5.15 m/s²
+        // at 4,545 m over 1.6 mm); the bound allows for it.
+        let a_tol = 1e-9 + a_max * 8.0 * f64::EPSILON * w[1].distance_m / s.dx_m.max(f64::MIN_POSITIVE);
+        prop_assert!(s.accel_mps2.abs() <= a_max + a_tol, "accel {} > {a_max} at {} m (dx {})", s.accel_mps2, w[0].distance_m, s.dx_m);
+    }
+    // Every requested stop is a node at speed 0 holding its idle time.
+    for (k, s) in p.stretches.iter().enumerate() {
+        if let Some(stop) = s.stop_s {
+            let at = ends[k + 1];
+            let node = r.nodes.iter().find(|n| (n.distance_m - at).abs() <= 1e-9 * at);
+            prop_assert!(node.is_some_and(|n| n.speed_mps == 0.0 && n.idle_s == stop), "stop {k} at {at} m: {:?}", node);
+        }
+    }
+    let idle: f64 = p.stretches.iter().filter_map(|s| s.stop_s).sum();
+    let route_idle: f64 = r.nodes.iter().map(|n| n.idle_s).sum();
+    prop_assert!((idle - route_idle).abs() <= 1e-9 * idle.max(1.0));
+    Ok(())
+}
+
+/// A case CI's random run found (2026-12-15): 1.6 mm segments 4.5 km along,
+/// where the distances' rounding shows in the computed acceleration.
+#[test]
+fn drawn_profile_with_a_millimetre_segment_far_along() {
+    let st = |length_m: f64, speed_limit_mps: f64| Stretch { length_m, speed_limit_mps, grade_pct: 0.0, stop_s: None };
+    let p = Profile { name: "drawn".into(), stretches: vec![st(4495.338290525338, 3.0), st(50.0, 5.688307757687182), st(50.0, 5.686852536453748)], accel_mps2: None, decel_mps2: Some(5.154046514961909) };
+    check_drawn_profile(&p).unwrap();
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1024, failure_persistence: None, ..ProptestConfig::default() })]
 
@@ -520,43 +576,7 @@ proptest! {
     /// and to the driver's rates and is exactly as long as its stretches.
     #[test]
     fn drawn_profiles_keep_their_limits(p in drawn_profile()) {
-        let r = p.to_route();
-        prop_assert!(r.is_ok(), "{:?}", r.err());
-        let r = r.unwrap();
-        let a_max = p.accel_mps2.unwrap_or(1.0).max(p.decel_mps2.unwrap_or(1.5));
-        let mut ends = vec![0.0];
-        for s in &p.stretches {
-            ends.push(ends.last().unwrap() + s.length_m);
-        }
-        let total = *ends.last().unwrap();
-        prop_assert!((r.total_distance_m() - total).abs() <= 1e-9 * total, "{} vs {total}", r.total_distance_m());
-        prop_assert_eq!(r.nodes.first().unwrap().speed_mps, 0.0);
-        prop_assert_eq!(r.nodes.last().unwrap().speed_mps, 0.0);
-        for w in r.nodes.windows(2) {
-            if w[1].distance_m == w[0].distance_m {
-                continue;
-            }
-            // The stretch holding this segment (by its midpoint).
-            let mid = 0.5 * (w[0].distance_m + w[1].distance_m);
-            let k = ends.partition_point(|&e| e <= mid).clamp(1, p.stretches.len()) - 1;
-            let limit = p.stretches[k].speed_limit_mps;
-            let tol = 1e-9 + 1e-12 * limit;
-            prop_assert!(w[0].speed_mps <= limit + tol && w[1].speed_mps <= limit + tol,
-                "stretch {k} (limit {limit}): {} -> {} m/s at {} m", w[0].speed_mps, w[1].speed_mps, w[0].distance_m);
-            let s = segment(&w[0], &w[1]);
-            prop_assert!(s.accel_mps2.abs() <= a_max + 1e-9, "accel {} > {a_max} at {} m (dx {})", s.accel_mps2, w[0].distance_m, s.dx_m);
-        }
-        // Every requested stop is a node at speed 0 holding its idle time.
-        for (k, s) in p.stretches.iter().enumerate() {
-            if let Some(stop) = s.stop_s {
-                let at = ends[k + 1];
-                let node = r.nodes.iter().find(|n| (n.distance_m - at).abs() <= 1e-9 * at);
-                prop_assert!(node.is_some_and(|n| n.speed_mps == 0.0 && n.idle_s == stop), "stop {k} at {at} m: {:?}", node);
-            }
-        }
-        let idle: f64 = p.stretches.iter().filter_map(|s| s.stop_s).sum();
-        let route_idle: f64 = r.nodes.iter().map(|n| n.idle_s).sum();
-        prop_assert!((idle - route_idle).abs() <= 1e-9 * idle.max(1.0));
+        check_drawn_profile(&p)?;
     }
 }
 
