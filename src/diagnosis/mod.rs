@@ -526,17 +526,21 @@ fn heldout_steps(data: &TripData, adj: &Adjusted, trace: &[Step], sel: &Selectio
             data.step_energies(&a.vehicle, &a.post).1
         })
         .collect();
-    Some(
-        trace
-            .iter()
-            .enumerate()
-            .map(|(i, st)| {
-                let mid = st.time_s - 0.5 * st.dt_s;
-                let w = data.edges_s.partition_point(|&e| e <= mid).saturating_sub(1).min(data.fold.len() - 1);
-                per_fold[data.fold[w]].get(i).copied().unwrap_or(0.0)
-            })
-            .collect(),
-    )
+    Some(by_window_fold(data, trace, &per_fold))
+}
+
+/// Each step's energy from the run for its window's fold (`per_fold[k]`:
+/// the step energies with the values fitted without fold k).
+fn by_window_fold(data: &TripData, trace: &[Step], per_fold: &[Vec<f64>]) -> Vec<f64> {
+    trace
+        .iter()
+        .enumerate()
+        .map(|(i, st)| {
+            let mid = st.time_s - 0.5 * st.dt_s;
+            let w = data.edges_s.partition_point(|&e| e <= mid).saturating_sub(1).min(data.fold.len().saturating_sub(1));
+            data.fold.get(w).and_then(|&k| per_fold.get(k)).and_then(|v| v.get(i)).copied().unwrap_or(0.0)
+        })
+        .collect()
 }
 
 /// Simulated fuel energy of a trip (bounds the cold-start penalty), kJ.
@@ -736,8 +740,8 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     let mut split_effects = None;
     if let Some((sp, road_sel, pt_sel)) = &split {
         if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
-            split_steps = Some(c.step_energies(&data, shaft_adj));
-            split_effects = Some(c.effects_all.clone());
+            split_steps = Some((c.steps_all, c.steps_heldout));
+            split_effects = Some(c.effects_all);
             corrected = c.heldout_sim;
             verdict = (c.verdict, c.effects, c.reason, c.ties);
             verdict_params = c.params;

@@ -227,36 +227,14 @@ pub struct Combined {
     /// Battery energy per window of the whole model with both sides'
     /// effects, each window's from the values fitted without its fold, J.
     pub heldout_sim: Vec<f64>,
-    /// The effects with their values fitted on all windows, and per fold
-    /// (fitted without it), on the split's vehicle.
+    /// The effects with their values fitted on all windows (on the split's
+    /// vehicle), for the validation trip.
     pub effects_all: Vec<(EffectKind, f64)>,
-    pub effects_by_fold: Vec<Vec<(EffectKind, f64)>>,
-}
-
-impl Combined {
-    /// Battery energy per step of the whole model with the effects (all
-    /// windows), and with them held out (each step from the values fitted
-    /// without its window's fold), J: for the shares.
-    pub fn step_energies(&self, data: &TripData, adj: &Adjusted) -> (Vec<f64>, Vec<f64>) {
-        let base = plain(data);
-        let (trace, _) = base.step_energies(&adj.vehicle, &adj.post);
-        let run = |eff: &[(EffectKind, f64)]| {
-            let a = adj.with(eff);
-            base.step_energies(&a.vehicle, &a.post).1
-        };
-        let e1 = run(&self.effects_all);
-        let per_fold: Vec<Vec<f64>> = self.effects_by_fold.iter().map(|e| run(e)).collect();
-        let heldout = trace
-            .iter()
-            .enumerate()
-            .map(|(i, st)| {
-                let mid = st.time_s - 0.5 * st.dt_s;
-                let w = data.edges_s.partition_point(|&e| e <= mid).saturating_sub(1).min(data.fold.len().saturating_sub(1));
-                per_fold.get(data.fold.get(w).copied().unwrap_or(0)).and_then(|v| v.get(i)).copied().unwrap_or(e1.get(i).copied().unwrap_or(0.0))
-            })
-            .collect();
-        (e1, heldout)
-    }
+    /// Battery energy per step of that model with them (all windows), and
+    /// held out (each step from the values fitted without its window's
+    /// fold), J: for the shares.
+    pub steps_all: Vec<f64>,
+    pub steps_heldout: Vec<f64>,
 }
 
 /// The verdict when the powertrain side chose an effect: behind the shaft
@@ -280,34 +258,40 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
         effects.extend(side.verdict_effects.iter().cloned());
         params.extend(side.effects.first().map(|r| r.params.clone()).unwrap_or_default());
     }
-    // Held out: fold k's windows from the whole model with each side's
-    // values fitted without fold k.
+    // Held out: fold k's windows (and steps) from the whole model with each
+    // side's values fitted without fold k; one run per fold and one on all.
     let base = plain(data);
-    let mut heldout = vec![0.0; data.measured_j.len()];
+    let run = |eff: &[(EffectKind, f64)]| {
+        let a = adj.with(eff);
+        base.step_energies(&a.vehicle, &a.post)
+    };
     let effects_all: Vec<(EffectKind, f64)> = sides.iter().filter_map(|(sel, _)| chosen(sel)).flat_map(|c| c.effects()).collect();
-    let mut effects_by_fold = Vec::new();
+    let (trace, steps_all) = run(&effects_all);
+    let mut heldout = vec![0.0; data.measured_j.len()];
+    let mut per_fold = Vec::new();
     for k in 0..data.n_folds() {
         let mut eff: Vec<(EffectKind, f64)> = Vec::new();
         for c in sides.iter().filter_map(|(sel, _)| chosen(sel)) {
             let vals = c.fold_values.get(k).cloned().unwrap_or_else(|| c.params.iter().map(|p| p.value).collect());
             eff.extend(c.params.iter().map(|p| p.effect).zip(vals));
         }
-        effects_by_fold.push(eff.clone());
-        let a = adj.with(&eff);
-        let sim = base.simulate(&a.vehicle, &a.post);
+        let (tr, e) = run(&eff);
+        let sim = base.windows_from_steps(&tr, &e);
         for (i, f) in data.fold.iter().enumerate() {
             if *f == k {
                 heldout[i] = sim.get(i).copied().unwrap_or(0.0);
             }
         }
+        per_fold.push(e);
     }
+    let steps_heldout = super::by_window_fold(data, &trace, &per_fold);
     let part = |name: &str, kj: f64, side: &ShaftSide| format!("{name} {kj:+.0} kJ ({}: {})", side.verdict, side.verdict_reason);
     let reason = format!(
         "split at the motor shaft (the log's torque): {}; {}",
         part("powertrain side", sp.powertrain_part_kj, &sp.powertrain),
         part("road side", sp.road_part_kj, &sp.road)
     );
-    Some(Combined { verdict: sp.powertrain.verdict.clone(), effects, params, reason, ties: sp.powertrain.verdict_ties.clone(), heldout_sim: heldout, effects_all, effects_by_fold })
+    Some(Combined { verdict: sp.powertrain.verdict.clone(), effects, params, reason, ties: sp.powertrain.verdict_ties.clone(), heldout_sim: heldout, effects_all, steps_all, steps_heldout })
 }
 
 #[cfg(test)]
