@@ -46,6 +46,7 @@ fn tum_bmw_i3_trip_a07() {
         ("Time [s]", "time"),
         ("Velocity [km/h]", "speed"),
         ("Elevation [m]", "elevation"),
+        ("Motor Torque [Nm]", "motor_torque"),
         ("Battery Voltage [V]", "battery_voltage"),
         ("Battery Current [A]", "battery_current"),
         ("SoC [%]", "soc"),
@@ -53,7 +54,7 @@ fn tum_bmw_i3_trip_a07() {
     ] {
         assert!(used.contains(&want), "{want:?} not in {used:?}");
     }
-    assert_eq!(trip.columns.len(), 7, "{used:?}");
+    assert_eq!(trip.columns.len(), 8, "{used:?}");
     for h in ["displayed SoC [%]", "Heating Power CAN [kW]", "AirCon Power [kW]", "Requested Heating Power [W]"] {
         assert!(trip.ignored.iter().any(|i| i == h), "{h} not ignored: {:?}", trip.ignored);
     }
@@ -62,6 +63,11 @@ fn tum_bmw_i3_trip_a07() {
         "{:?}",
         trip.notes
     );
+    // The motor torque is read as driving-positive: it is positive on the
+    // whole while the car speeds up (the split at the shaft depends on it).
+    let tq = trip.motor_torque_nm.as_ref().expect("motor torque");
+    let ta: f64 = (1..trip.len()).map(|k| tq[k] * (trip.speed_mps[k] - trip.speed_mps[k - 1])).sum();
+    assert!(ta > 0.0, "sum T*dv {ta}");
     let km = trip.distance_m().last().unwrap() / 1000.0;
     assert!(rel(km, 44.34) < 0.01, "{km} km");
     let kwh = battery_kwh(&trip);
