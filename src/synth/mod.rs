@@ -239,7 +239,14 @@ pub fn try_generate(car: &SynthCar, target: &Target, injection: Injection, noise
     check_target(target)?;
     injection.check(car)?;
     let with = drive::run(car, target, injection, seed);
-    let without = if injection == Injection::None { with.clone() } else { drive::run(car, target, Injection::None, seed) };
+    // The same trip without the effect: for a cold start, the same cold day
+    // (its road load and ambient column) with the engine already warm, so
+    // the truth is the warm-up's fuel alone, not also the cold day's road load.
+    let without = match injection {
+        Injection::None => with.clone(),
+        Injection::ColdStart { ambient_c } => drive::run(&SynthCar { ambient_c: Some(ambient_c), ..car.clone() }, target, Injection::None, seed),
+        _ => drive::run(car, target, Injection::None, seed),
+    };
     let (csv, energy_j) = measured(car, &with, noise, seed);
     let (_, energy_without_j) = measured(car, &without, noise, seed);
     let truth_magnitude = match injection {

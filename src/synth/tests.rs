@@ -291,3 +291,21 @@ fn the_road_load_of_a_cold_day_is_higher() {
     assert!(ratio > rr.min(air) && ratio < rr.max(air), "{ratio}: between the rolling ({rr}) and aero ({air}) factors");
     assert!((warm.force(v) - (c.a_n + c.b_n_per_mps * v + c.c_n_per_mps2 * v * v)).abs() < 1e-9, "at 20 °C the car's own A, B, C");
 }
+
+#[test]
+fn a_cold_starts_truth_is_the_warm_up_alone_on_the_same_cold_day() {
+    // The "without" trip of a cold start keeps the cold day's road load and
+    // only warms the engine: at -7 °C the truth is well below the difference
+    // to the default (22 °C) day, which also holds the denser air and stiffer tyres.
+    let c = car("camry-2018");
+    let t = target("udds");
+    let cold = generate(&c, &t, Injection::ColdStart { ambient_c: -7.0 }, Noise { level: 0.0 }, 3);
+    let warm_cold_day = simulate_truth(&SynthCar { ambient_c: Some(-7.0), ..c.clone() }, &t, Injection::None, 3).unwrap().ledger.source_j;
+    let default_day = simulate_truth(&c, &t, Injection::None, 3).unwrap().ledger.source_j;
+    let truth_kj = cold.truth_magnitude.unwrap();
+    let with_kj = simulate_truth(&c, &t, Injection::ColdStart { ambient_c: -7.0 }, 3).unwrap().ledger.source_j / 1000.0;
+    assert!((truth_kj - (with_kj - warm_cold_day / 1000.0)).abs() < 1e-6, "{truth_kj} vs {}", with_kj - warm_cold_day / 1000.0);
+    assert!(warm_cold_day > default_day, "the cold day's road load costs fuel: {warm_cold_day} vs {default_day}");
+    assert!(truth_kj < with_kj - default_day / 1000.0);
+    assert!(cold.csv.lines().nth(1).is_some_and(|l| l.trim_end().ends_with(",-7.00")), "ambient column: {:?}", cold.csv.lines().nth(1));
+}
