@@ -272,6 +272,13 @@ pub struct Vehicle {
     pub engine: Option<Engine>,
     pub control: Option<Control>,
     pub accessory_w: f64,
+    /// An accessory load the diagnosis adds (its `accessory_power` effect),
+    /// W; 0 in the thesis' model. Drawn as `accessory_w` is, except that an
+    /// engine braking in overrun drives it from the braking power, so that it
+    /// costs no fuel there: a real engine's closed-throttle (or cut-off) fuel
+    /// does not rise with the load it carries while the wheels drive it. The
+    /// thesis' own load stays on the engine in every case (3.3.3, 3.3.7.4).
+    pub overrun_accessory_w: f64,
     /// SOC correction factor (Eq 3-81); 3 for the HEVT Camaro (3.5.2.1).
     pub k_soc: f64,
 }
@@ -396,6 +403,7 @@ impl Vehicle {
             engine,
             control,
             accessory_w,
+            overrun_accessory_w: 0.0,
             k_soc,
         })
     }

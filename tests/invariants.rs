@@ -215,3 +215,44 @@ fn impossible_vehicles_are_refused_naming_the_field() {
     let e = ecoroute::vehicle::parse_spec("v.json", "{\"id\": \"x\", \"nmae\": 1}").unwrap_err().to_string();
     assert!(e.contains("v.json") && e.contains("line 1") && e.contains("nmae"), "{e}");
 }
+
+#[test]
+fn an_accessory_load_the_diagnosis_adds_costs_an_engine_no_fuel_while_it_brakes() {
+    // `overrun_accessory_w` (the diagnosis' accessory_power effect): while a
+    // conventional car brakes, the braking power drives it (the friction
+    // brakes take that much less) and the fuel is the thesis' braking fuel;
+    // while it drives or idles, the engine supplies it as `accessory_w`.
+    let r = route("routes/cycles/udds.csv");
+    let opts = SimOptions { record_trace: true, ..SimOptions::default() };
+    let base = Vehicle::from_spec(&presets::preset("camry-2018").unwrap()).unwrap();
+    let added = Vehicle { overrun_accessory_w: 2000.0, ..base.clone() };
+    let on_engine = Vehicle { accessory_w: base.accessory_w + 2000.0, ..base.clone() };
+    let (a, b, c) = (simulate(&base, &r, &opts).unwrap(), simulate(&added, &r, &opts).unwrap(), simulate(&on_engine, &r, &opts).unwrap());
+    let mut braking = 0;
+    for ((x, y), z) in a.trace.iter().zip(&b.trace).zip(&c.trace) {
+        if x.case == ecoroute::balance::Case::Brake {
+            assert!((x.friction_brake_w - y.friction_brake_w - 2000.0_f64.min(x.friction_brake_w)).abs() < 1e-6, "at {} s", x.time_s);
+            if x.friction_brake_w >= 2000.0 {
+                braking += 1;
+                assert_eq!(y.fuel_w, x.fuel_w, "at {} s", x.time_s);
+            } else {
+                // What the brakes do not cover is on the engine.
+                assert!(y.fuel_w > x.fuel_w && y.fuel_w < z.fuel_w, "at {} s", x.time_s);
+            }
+        } else {
+            assert_eq!(y.fuel_w, z.fuel_w, "at {} s", x.time_s);
+        }
+    }
+    assert!(braking > 100, "{braking} braking steps with at least 2 kW of friction braking");
+    for c in &b.closure {
+        assert!(c.relative_error < 1e-9, "{} does not balance ({:e})", c.component, c.relative_error);
+    }
+    assert!(b.summary.energy_kj > a.summary.energy_kj && b.summary.energy_kj < c.summary.energy_kj);
+    // Battery cars draw it as any accessory load.
+    for id in ["i3-2014", "camaro-phev"] {
+        let v = Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap();
+        let added = Vehicle { overrun_accessory_w: 2000.0, ..v.clone() };
+        let on = Vehicle { accessory_w: v.accessory_w + 2000.0, ..v.clone() };
+        assert_eq!(simulate(&added, &r, &opts).unwrap().balance, simulate(&on, &r, &opts).unwrap().balance, "{id}");
+    }
+}

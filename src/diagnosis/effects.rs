@@ -144,7 +144,7 @@ impl EffectKind {
         match self {
             // No more than removing the model's own accessory load; 8 kW is
             // beyond any cabin heater plus A/C.
-            EffectKind::AccessoryPower => (-v.accessory_w, 8000.0),
+            EffectKind::AccessoryPower => (-(v.accessory_w + v.overrun_accessory_w), 8000.0),
             // From −30 % of the model mass to +60 % (a full load).
             EffectKind::Mass => (-0.3 * v.glider.mass_kg, 0.6 * v.glider.mass_kg),
             EffectKind::AeroDrag => (0.5, 2.0),
@@ -192,7 +192,7 @@ impl EffectKind {
     /// vehicle it is given, a calibrated one included.
     pub fn apply(self, v: &mut Vehicle, x: f64) {
         match self {
-            EffectKind::AccessoryPower => v.accessory_w = (v.accessory_w + x).max(0.0),
+            EffectKind::AccessoryPower => v.overrun_accessory_w = (v.overrun_accessory_w + x).max(-v.accessory_w),
             EffectKind::Mass => {
                 let g = &mut v.glider;
                 let k = g.inertial_mass_kg / g.mass_kg;

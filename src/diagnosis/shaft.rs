@@ -114,7 +114,7 @@ impl Observer for OnMeasuredShaft<'_> {
     /// adds on the way to the battery.
     fn simulate(&self, v: &Vehicle, _post: &[(EffectKind, f64)]) -> Vec<f64> {
         let Some(m) = &v.motor else { return vec![0.0; self.data.measured_j.len()] };
-        let p: Vec<f64> = self.torque_nm.iter().zip(&self.motor_rad_s).map(|(t, w)| t * w + m.loss_w(*t, *w) + v.accessory_w).collect();
+        let p: Vec<f64> = self.torque_nm.iter().zip(&self.motor_rad_s).map(|(t, w)| t * w + m.loss_w(*t, *w) + v.accessory_w + v.overrun_accessory_w).collect();
         let t = &self.data.cum_t_s;
         let c = cumulative(t, &p);
         self.data.edges_s.windows(2).map(|e| interp(t, &c, e[1]) - interp(t, &c, e[0])).collect()

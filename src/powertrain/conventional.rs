@@ -33,7 +33,20 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
         (100.0 * f.trans_in / w / e.wot_torque_nm(w)).clamp(0.0, 100.0)
     };
     let g = t.select_gear(st.gear, d.v_mean_mps, throttle_in);
-    let p_out = f.trans_in + v.accessory_w;
+    // The diagnosis' added load: on the engine, except while braking, when
+    // the braking power drives it (as far as it reaches) back through the
+    // driveline and gearbox to the engine in overrun, and the friction
+    // brakes take that much less (no loss is charged on that way back).
+    let extra = v.overrun_accessory_w;
+    if d.case == Case::Brake {
+        let back = extra.clamp(0.0, f.friction.max(0.0));
+        f.friction -= back;
+        f.dl_out -= back;
+        f.dl_in -= back;
+        f.trans_out -= back;
+        f.trans_in -= back;
+    }
+    let p_out = f.trans_in + v.accessory_w + extra;
     let g = t.kickdown(
         g,
         |g| f.trans_in > 0.0 && p_out / speed_in(g) > e.wot_torque_nm(speed_in(g)) * (1.0 + 1e-9),
@@ -46,7 +59,7 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
         Case::Brake => f.eng_decel = e.decel_power_w,
         Case::Propel => {}
     }
-    f.accessory = v.accessory_w;
+    f.accessory = v.accessory_w + extra;
     f.eng_out = f.trans_in + f.accessory + f.eng_idle + f.eng_decel;
     f.fuel = e.fuel_w(f.eng_out, w_e);
     f.eng_loss = f.fuel - f.eng_out;

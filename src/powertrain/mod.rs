@@ -91,7 +91,7 @@ pub fn electric_side(v: &Vehicle, st: &mut State, f: &mut Flows, motor_rad_s: f6
     st.motor_torque_nm = torque;
     f.motor_loss = m.loss_w(torque, motor_rad_s);
     f.motor_elec = f.motor_mech + f.motor_loss;
-    f.accessory = v.accessory_w;
+    f.accessory = v.accessory_w + v.overrun_accessory_w;
     f.batt_term = f.motor_elec + f.accessory;
     let flow = b.flow(f.batt_term);
     if flow.over_limit {

@@ -1,0 +1,28 @@
+//! Developer tool: the withheld-effect check for one preset on a seed offset,
+//! with per-effect counts (`cargo run --release --example check_one -- camry-2018 50000`).
+use ecoroute::diagnosis::check;
+use std::collections::BTreeMap;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let id = args.get(1).map(String::as_str).unwrap_or("camry-2018");
+    let offset: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_000);
+    let noise: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let r = check::run_with(&[id], noise, false, offset, false).expect("check runs");
+    let mut per: BTreeMap<String, (usize, usize)> = BTreeMap::new();
+    for c in &r.cases {
+        let e = per.entry(c.injected.clone()).or_default();
+        e.1 += 1;
+        if c.identified == c.injected {
+            e.0 += 1;
+        }
+    }
+    println!("{}", r.confusion_markdown());
+    if std::env::var("CASES").is_ok() {
+        for c in &r.cases {
+            println!("case {:<20} {:<60} truth {:>8} -> {:<20} fit {:>9} gap {:+6.1} -> {:+6.1} band {:.1} effect {:+.1} ties {:?} best {:?} z {:?}", c.injected, c.route.chars().take(60).collect::<String>(), c.truth_magnitude.map_or("-".into(), |m| format!("{m:.1}")), c.identified, c.fitted_magnitude.map_or("-".into(), |m| format!("{m:.1}")), c.gap_before_pct, c.gap_after_pct, c.band_pct, c.effect_pct.unwrap_or(0.0), c.ties, c.best_candidate, c.best_z.map(|z| (z * 10.0).round() / 10.0));
+        }
+    }
+    let (ok, n): (usize, usize) = per.iter().filter(|(k, _)| *k != "none").fold((0, 0), |a, (_, v)| (a.0 + v.0, a.1 + v.1));
+    println!("{id} offset {offset}: identified {ok}/{n}, none {}/{}, median mag err {:.1} %, ratio {:.3}", per.get("none").map_or(0, |v| v.0), per.get("none").map_or(0, |v| v.1), r.median_magnitude_error_pct, r.median_gap_ratio);
+}
