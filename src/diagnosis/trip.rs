@@ -42,11 +42,11 @@ pub const STANDSTILL_MPS: f64 = 0.1;
 
 /// Quantities of the model's own 1 Hz trace a calibration's discrepancy
 /// term is linear in (see [`Discrepancy`]).
-pub const DISCREPANCY_FEATURES: usize = 13;
+pub const DISCREPANCY_FEATURES: usize = 14;
 /// The discrepancy's groups of terms (indices into the features): steady
-/// (speed and flat-road power), delay (changes per second), transient
+/// (speed, flat-road power and standstill), delay (changes per second), transient
 /// (inertial power, braking); the combinations a calibration chooses from.
-const STEADY: &[usize] = &[0, 1, 2, 3, 4, 5, 6];
+const STEADY: &[usize] = &[0, 1, 2, 3, 4, 5, 6, 13];
 const DELAY: &[usize] = &[7, 8, 9];
 const TRANSIENT: &[usize] = &[10, 11, 12];
 pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &[STEADY, TRANSIENT], &[STEADY, DELAY, TRANSIENT]];
@@ -55,6 +55,14 @@ pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &
 /// linear in quantities of the model's own trace:
 /// - a constant, v, v², v³: speed-dependent losses the motor/engine
 ///   coefficients and the coast-down split do not follow;
+/// - a standstill indicator: what the car draws at rest apart from that
+///   constant (an automatic's converter drag in Drive, another idle speed or
+///   load than the thesis' 0.8 kW at 600 rpm, 3.3.7.4). Without it the
+///   calibrated Camry idled 16 % above the synthetic car on a UDDS (its
+///   accessory load, fitted on the whole drive, also runs at rest): 374 kJ
+///   of 2,321 kJ at standstill, 50 kJ with it; the Camry's check went from
+///   39 to 42 of 90 (development seeds) and 40 to 44 (check seeds), the
+///   i3's from 72 to 73 (development);
 /// - the positive and negative power to move the car on the flat, and the
 ///   square of the positive one: load-dependent losses;
 /// - the change per second of the model's channel power and of its positive
@@ -116,7 +124,8 @@ pub fn trace_features(v: &Vehicle, trace: &[Step], channel: Channel) -> Vec<[f64
         let d_accel = (s.accel_mps2 - accel_prev) / dt;
         let a = s.accel_mps2;
         let braking = if s.case == Case::Brake { 1.0 } else { 0.0 };
-        out.push([1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4, d_channel, d_pos, d_accel, a.max(0.0) * u, a.min(0.0) * u, braking]);
+        let idle = if s.case == Case::Idle { 1.0 } else { 0.0 };
+        out.push([1.0, u, u * u, u * u * u, pos, p.min(0.0), pos * pos / 1.0e4, d_channel, d_pos, d_accel, a.max(0.0) * u, a.min(0.0) * u, braking, idle]);
     }
     out
 }
