@@ -1,0 +1,59 @@
+//! Developer tool: the calibrated model's fuel against the synthetic car's,
+//! step by step, on a no-effect trip at noise 0, by driving situation:
+//! `cargo run --release --example transient_look -- ROUTE_INDEX SEED` (the
+//! check's routes: 0 UDDS, 1 HWFET, 2 Town 1, 3 Bypass 1, 4/5 hilly UDDS/HWFET;
+//! `ROWS=1` also prints every step with both cars' gear and engine speed).
+use ecoroute::diagnosis::{self, check, TripData};
+use ecoroute::io::measured;
+use ecoroute::synth::{self, Injection, Noise, SynthCar};
+use ecoroute::vehicle::Vehicle;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let route_i: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(0);
+    let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_011);
+    let spec = ecoroute::presets::preset("camry-2018").unwrap();
+    let v = Vehicle::from_spec(&spec).unwrap();
+    let car = SynthCar::from_spec(&spec).unwrap();
+    let noise = Noise { level: 0.0 };
+    let cal = synth::generate(&car, &check::calibration_target(), Injection::None, noise, 51_000);
+    let (adj, c) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv).unwrap()).unwrap();
+    eprintln!("calibration: {:?}", c.effects.iter().map(|p| (p.name.clone(), p.magnitude)).collect::<Vec<_>>());
+    let target = &check::targets(false)[route_i];
+    let st = synth::generate(&car, target, Injection::None, noise, seed);
+    let truth = synth::simulate_truth(&car, target, Injection::None, seed).unwrap();
+    let mt = measured::parse(&st.name, &st.csv).unwrap();
+    let mut data = TripData::new(&mt, &adj.vehicle).unwrap();
+    data.discrepancy = adj.discrepancy.clone();
+    let (tr, e) = data.step_energies(&adj.vehicle, &adj.post);
+    // The measured energy over each model step, from the 1 Hz log.
+    let meas_between = |a: f64, b: f64| data.measured_between(a, b);
+    let mut cats: std::collections::BTreeMap<&str, (f64, f64, f64, usize)> = Default::default();
+    let mut t = 0.0;
+    let mut rows = Vec::new();
+    for (s, ej) in tr.iter().zip(&e) {
+        let t1 = t + s.dt_s;
+        let m = meas_between(t, t1);
+        let r = m - ej;
+        let vmid = 0.5 * (s.speed_start_mps + s.speed_end_mps);
+        let cat = if vmid < 0.1 { "standstill" } else if s.accel_mps2 > 0.2 && vmid < 6.0 { "launch" } else if s.accel_mps2 > 0.2 { "accel" } else if s.accel_mps2 < -0.2 { "decel" } else if s.grade_pct > 0.5 { "cruise up" } else if s.grade_pct < -0.5 { "cruise down" } else { "cruise" };
+        let c = cats.entry(cat).or_default();
+        c.0 += m;
+        c.1 += ej;
+        c.2 += r * r;
+        c.3 += 1;
+        // synthetic gear / rpm at the step's middle
+        let k = ((t + 0.5 * s.dt_s) / 0.1) as usize;
+        let (g, rpm) = truth.samples.get(k).map_or((0, 0.0), |x| (x.gear, x.engine_rpm));
+        rows.push((t, vmid, s.accel_mps2, m / s.dt_s / 1000.0, ej / s.dt_s / 1000.0, s.gear, s.engine_speed_rpm, g, rpm));
+        t = t1;
+    }
+    for (k, (m, s, r2, n)) in &cats {
+        println!("{k:>10}: {n:5} steps measured {:8.0} kJ model {:8.0} kJ diff {:+7.0} kJ, rms per step {:.2} kJ", m / 1e3, s / 1e3, (m - s) / 1e3, (r2 / *n as f64).sqrt() / 1e3);
+    }
+    if std::env::var("ROWS").is_ok() {
+        for r in rows {
+            println!("{:7.1} v {:5.2} a {:+5.2} meas {:6.2} kW model {:6.2} kW | model g{} {:5.0} rpm | synth g{} {:5.0} rpm", r.0, r.1, r.2, r.3, r.4, r.5, r.6, r.7, r.8);
+        }
+    }
+}
