@@ -53,12 +53,7 @@ fn split_text(d: &diagnosis::Diagnosis) -> String {
 fn cal_text(c: &diagnosis::Calibration) -> String {
     let l: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
     let d = c.discrepancy_gain_pct.map_or(String::new(), |g| format!(", discrepancy term: held-out error −{g:.1} %"));
-    // With a torque the split's constants are the calibration's first ones: said once.
-    let s = match &c.shaft_effects {
-        Some(s) if c.effects.starts_with(s) => " (regen, tyres and aero fitted on the motor shaft, motor and base load behind it)".to_string(),
-        Some(s) => format!("; at the shaft: {}", s.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect::<Vec<_>>().join(", ")),
-        None => String::new(),
-    };
+    let s = c.shaft_effects.as_ref().map_or(String::new(), |s| format!("; at the shaft: {}", s.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect::<Vec<_>>().join(", ")));
     format!("{} (own gap {:+.1} % → {:+.1} %{d}, noise band ±{:.1} %){s}", l.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct)
 }
 

@@ -26,14 +26,13 @@ fn main() {
     let mut data = TripData::new(&mt, &adj.vehicle).unwrap();
     data.discrepancy = adj.discrepancy.clone();
     let (tr, e) = data.step_energies(&adj.vehicle, &adj.post);
-    // The measured energy over each model step, from the 1 Hz log.
-    let meas_between = |a: f64, b: f64| data.measured_between(a, b);
     let mut cats: std::collections::BTreeMap<&str, (f64, f64, f64, usize)> = Default::default();
     let mut t = 0.0;
     let mut rows = Vec::new();
     for (s, ej) in tr.iter().zip(&e) {
         let t1 = t + s.dt_s;
-        let m = meas_between(t, t1);
+        // The measured energy over the model step, from the 1 Hz log.
+        let m = data.measured_between(t, t1);
         let r = m - ej;
         let vmid = 0.5 * (s.speed_start_mps + s.speed_end_mps);
         let cat = if vmid < 0.1 { "standstill" } else if s.accel_mps2 > 0.2 && vmid < 6.0 { "launch" } else if s.accel_mps2 > 0.2 { "accel" } else if s.accel_mps2 < -0.2 { "decel" } else if s.grade_pct > 0.5 { "cruise up" } else if s.grade_pct < -0.5 { "cruise down" } else { "cruise" };
@@ -43,7 +42,7 @@ fn main() {
         c.2 += r * r;
         c.3 += 1;
         // synthetic gear / rpm at the step's middle
-        let k = ((t + 0.5 * s.dt_s) / 0.1) as usize;
+        let k = truth.samples.partition_point(|x| x.t_s < t + 0.5 * s.dt_s);
         let (g, rpm) = truth.samples.get(k).map_or((0, 0.0), |x| (x.gear, x.engine_rpm));
         rows.push((t, vmid, s.accel_mps2, m / s.dt_s / 1000.0, ej / s.dt_s / 1000.0, s.gear, s.engine_speed_rpm, g, rpm));
         t = t1;

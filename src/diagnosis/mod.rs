@@ -790,7 +790,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let v1 = match &split_effects {
                 Some(eff) => {
                     let a = shaft_adj.with(eff);
-                    TripData { discrepancy: None, drift: None, ..d2.clone() }.step_energies(&a.vehicle, &a.post).1
+                    shaft::plain(&d2).step_energies(&a.vehicle, &a.post).1
                 }
                 None => d2.step_energies(&after.vehicle, &after.post).1,
             };

@@ -213,7 +213,7 @@ fn param_report(p: &fit::Param) -> super::ParamReport {
 
 /// The trip without a calibration's terms (the split's vehicle has its own
 /// constants, `calibrate`).
-fn plain(data: &TripData) -> TripData {
+pub(super) fn plain(data: &TripData) -> TripData {
     TripData { discrepancy: None, drift: None, ..data.clone() }
 }
 
