@@ -8,7 +8,9 @@ fn main() {
     let id = args.get(1).map(String::as_str).unwrap_or("camry-2018");
     let offset: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_000);
     let noise: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let r = check::run_with(&[id], noise, false, offset, false).expect("check runs");
+    // `ENGINE_SPEED=1`: the conventional car's logs also have the engine speed.
+    let logs = check::Logs { motor_torque: false, engine_speed: std::env::var("ENGINE_SPEED").is_ok() };
+    let r = check::run_with(&[id], noise, false, offset, logs).expect("check runs");
     let mut per: BTreeMap<String, (usize, usize)> = BTreeMap::new();
     for c in &r.cases {
         let e = per.entry(c.injected.clone()).or_default();

@@ -2,7 +2,8 @@
 //! step by step, on a no-effect trip at noise 0, by driving situation:
 //! `cargo run --release --example transient_look -- ROUTE_INDEX SEED` (the
 //! check's routes: 0 UDDS, 1 HWFET, 2 Town 1, 3 Bypass 1, 4/5 hilly UDDS/HWFET;
-//! `ROWS=1` also prints every step with both cars' gear and engine speed).
+//! `ROWS=1` also prints every step with both cars' gear and engine speed;
+//! `ENGINE_SPEED=1` gives the logs the engine speed, as an OBD logger has it).
 use ecoroute::diagnosis::{self, check, TripData};
 use ecoroute::io::measured;
 use ecoroute::synth::{self, Injection, Noise, SynthCar};
@@ -14,7 +15,8 @@ fn main() {
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_011);
     let spec = ecoroute::presets::preset("camry-2018").unwrap();
     let v = Vehicle::from_spec(&spec).unwrap();
-    let car = SynthCar::from_spec(&spec).unwrap();
+    // `ENGINE_SPEED=1`: the logs also have the engine speed, which the model's engine runs at.
+    let car = SynthCar { log_engine_speed: std::env::var("ENGINE_SPEED").is_ok(), ..SynthCar::from_spec(&spec).unwrap() };
     let noise = Noise { level: 0.0 };
     let cal = synth::generate(&car, &check::calibration_target(), Injection::None, noise, 51_000);
     let (adj, c) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv).unwrap()).unwrap();

@@ -334,6 +334,10 @@ pub struct CompactTrip {
     /// measured. Kept so a link's diagnosis splits the gap at the shaft too.
     #[serde(default)]
     pub torque_dnm: Vec<i64>,
+    /// Engine speed, rpm (the mean over each second); empty if not
+    /// measured. Kept so a link's diagnosis runs the engine at the logged speed too.
+    #[serde(default)]
+    pub engine_rpm: Vec<i64>,
 }
 
 /// Most samples of a compact trip (a day of 1 Hz driving).
@@ -347,7 +351,7 @@ impl CompactTrip {
         if !(3..=MAX_COMPACT_SAMPLES).contains(&n) {
             return Err(Error::input(&ctx, format!("expected 3 to {MAX_COMPACT_SAMPLES} samples, got {n}")));
         }
-        for (what, col) in [("grade_cpct", &self.grade_cpct), ("battery_dw", &self.battery_dw), ("fuel_dw", &self.fuel_dw), ("torque_dnm", &self.torque_dnm)] {
+        for (what, col) in [("grade_cpct", &self.grade_cpct), ("battery_dw", &self.battery_dw), ("fuel_dw", &self.fuel_dw), ("torque_dnm", &self.torque_dnm), ("engine_rpm", &self.engine_rpm)] {
             if !col.is_empty() && col.len() != n {
                 return Err(Error::field(&ctx, what, format!("{} values for {n} samples", col.len())));
             }
@@ -365,6 +369,9 @@ impl CompactTrip {
         if !self.torque_dnm.is_empty() {
             out += ",motor_torque_nm";
         }
+        if !self.engine_rpm.is_empty() {
+            out += ",engine_speed_rpm";
+        }
         out.push('\n');
         for k in 0..n {
             out += &format!("{k},{},{}", self.speed_cmps[k] as f64 / 100.0, self.grade_cpct.get(k).copied().unwrap_or(0) as f64 / 100.0);
@@ -376,6 +383,9 @@ impl CompactTrip {
             }
             if !self.torque_dnm.is_empty() {
                 out += &format!(",{}", self.torque_dnm[k] as f64 / 10.0);
+            }
+            if !self.engine_rpm.is_empty() {
+                out += &format!(",{}", self.engine_rpm[k]);
             }
             out.push('\n');
         }
@@ -389,7 +399,7 @@ impl CompactTrip {
         let (t_route, v_route) = data.route.to_time_series();
         let grade: Vec<f64> = trip.grade_series_pct(crate::diagnosis::trip::GRADE_WINDOW_M);
         let t_raw: Vec<f64> = trip.time_s.iter().map(|t| t - trip.time_s[0]).collect();
-        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new() };
+        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new(), engine_rpm: Vec::new() };
         // Mean power over each second of the measured channel(s), so the
         // energy is kept; speed and grade as the model drove them.
         let per_second = |series: &[f64], unit: f64| -> Vec<i64> {
@@ -415,6 +425,9 @@ impl CompactTrip {
         }
         if let Some(tq) = &trip.motor_torque_nm {
             c.torque_dnm = per_second(tq, 0.1);
+        }
+        if let Some(w) = &trip.engine_speed_rad_s {
+            c.engine_rpm = per_second(w, std::f64::consts::PI / 30.0);
         }
         Ok(c)
     }

@@ -309,7 +309,7 @@ struct Run {
 }
 
 /// Runs the node loop once from an initial SOC.
-fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
+fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool, engine: Option<&EngineSpeedLog>) -> Run {
     let mut r = Run {
         ledger: Ledger::default(),
         state: State::new(soc_i),
@@ -324,8 +324,53 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool) -> Run {
         engine_moving_s: 0.0,
         fuel_by_drive_j: [0.0; 4],
     };
-    for_each_demand(v, route, |d, kin| r.step(v, d, kin, record));
+    match engine {
+        None => for_each_demand(v, route, |d, kin| r.step(v, d, kin, record)),
+        Some(log) => for_each_demand(v, route, |d, kin| {
+            let d = Demand { engine_rad_s: log.mean_rad_s(d.time_s - d.dt_s, d.time_s), ..*d };
+            r.step(v, &d, kin, record)
+        }),
+    }
     r
+}
+
+/// A logged engine speed (a measured trip's OBD or CAN channel) on the
+/// route's time axis, kept as its running integral so that the mean over
+/// any step is exact whatever the log's rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineSpeedLog {
+    t_s: Vec<f64>,
+    /// ∫ω dt from the first sample, rad.
+    angle_rad: Vec<f64>,
+}
+
+impl EngineSpeedLog {
+    /// From samples at increasing times `t_s` (s, the route's clock) of
+    /// engine speed, rad/s. None without at least two samples.
+    pub fn new(t_s: &[f64], rad_s: &[f64]) -> Option<EngineSpeedLog> {
+        let n = t_s.len().min(rad_s.len());
+        if n < 2 {
+            return None;
+        }
+        let mut angle_rad = Vec::with_capacity(n);
+        let mut acc = 0.0;
+        for k in 0..n {
+            if k > 0 {
+                acc += 0.5 * (rad_s[k] + rad_s[k - 1]) * (t_s[k] - t_s[k - 1]);
+            }
+            angle_rad.push(acc);
+        }
+        Some(EngineSpeedLog { t_s: t_s[..n].to_vec(), angle_rad })
+    }
+    /// The mean engine speed over [t0, t1], rad/s; None outside the log.
+    pub fn mean_rad_s(&self, t0: f64, t1: f64) -> Option<f64> {
+        let (first, last) = (self.t_s[0], self.t_s[self.t_s.len() - 1]);
+        if !(t1 > t0) || t0 < first - 1e-9 || t1 > last + 1e-9 {
+            return None;
+        }
+        let at = |t: f64| crate::io::interp(&self.t_s, &self.angle_rad, t);
+        Some((at(t1) - at(t0)) / (t1 - t0))
+    }
 }
 
 /// Calls `f` with the demand of every step of the route in order (an idle
@@ -351,6 +396,7 @@ fn for_each_demand(v: &Vehicle, route: &Route, mut f: impl FnMut(&Demand, [f64; 
                 shaft_rad_s: 0.0,
                 distance_m: n.distance_m - origin,
                 time_s,
+                engine_rad_s: None,
             };
             f(&d, [0.0, 0.0, 0.0, n.grade_pct]);
         }
@@ -373,6 +419,7 @@ fn for_each_demand(v: &Vehicle, route: &Route, mut f: impl FnMut(&Demand, [f64; 
                 shaft_rad_s: v.driveline.shaft_speed_rad_s(v_mean),
                 distance_m: b.distance_m - origin,
                 time_s,
+                engine_rad_s: None,
             };
             f(&d, [s.va_mps, s.vb_mps, s.accel_mps2, s.grade_pct]);
         }
@@ -509,6 +556,14 @@ impl Run {
 /// Simulates a route. Errors only for inputs the model cannot run (an SOC
 /// outside 0–100 %); a demand beyond the powertrain is a warning in the result.
 pub fn simulate(v: &Vehicle, route: &Route, opts: &SimOptions) -> Result<SimResult> {
+    simulate_logged(v, route, opts, None)
+}
+
+/// [`simulate`] with a logged engine speed: a conventional vehicle's engine
+/// runs at it instead of at the speed of the gear the shift schedule picks
+/// (the diagnosis of a measured trip that logged it). Other powertrains
+/// ignore it.
+pub fn simulate_logged(v: &Vehicle, route: &Route, opts: &SimOptions, engine: Option<&EngineSpeedLog>) -> Result<SimResult> {
     let base_soc = v.battery.as_ref().map_or(0.0, |b| b.soc_initial_pct);
     let soc_i = match opts.soc_initial_pct {
         Some(s) if v.battery.is_some() => crate::vehicle::check("simulation", "soc_initial_pct", s, 0.0, 100.0)?,
@@ -517,9 +572,9 @@ pub fn simulate(v: &Vehicle, route: &Route, opts: &SimOptions) -> Result<SimResu
     };
     let (r, balanced) = if opts.charge_balance && v.kind == PowertrainKind::Phev {
         let (soc, ok) = charge_balance(v, route);
-        (run(v, route, soc, opts.record_trace), Some(ok))
+        (run(v, route, soc, opts.record_trace, engine), Some(ok))
     } else {
-        (run(v, route, soc_i, opts.record_trace), None)
+        (run(v, route, soc_i, opts.record_trace, engine), None)
     };
     Ok(finish(v, route, r, balanced))
 }

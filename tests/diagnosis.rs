@@ -391,3 +391,44 @@ fn a_heater_on_a_cold_day_is_found_with_its_size_when_the_ambient_is_logged() {
     assert!((with - 2500.0).abs() < 125.0, "with the ambient: {with:.0} W");
     assert!((without - 2500.0).abs() > (with - 2500.0).abs() + 100.0, "without the ambient: {without:.0} W, with: {with:.0} W");
 }
+
+/// A conventional car's log with its engine speed (an OBD channel): the
+/// model's engine runs at it, so the car's own shift timing and converter
+/// slip, the largest part of the calibrated Camry's window error, are no
+/// longer a source of gap. Measured on the generator's Camry (its own
+/// shift schedule, dwell, converter), calibrated and diagnosed with and
+/// without the column at noise level 1 (fuel σ 2 % stays): the window error
+/// of a no-effect trip falls on every route, and by at least a fifth on
+/// the stop-and-go ones, where the car shifts most. When written: UDDS
+/// 17.7 → 12.7 kJ, Town 1 24.0 → 17.9, HWFET 21.3 → 18.7, Bypass 1
+/// 44.0 → 35.4 (its two full-load climbs, where the generator's engine
+/// burns more than the model's at the same speed, stay).
+#[test]
+fn a_logged_engine_speed_takes_the_shift_schedule_out_of_the_gap() {
+    use ecoroute::diagnosis::check::calibration_target;
+    use ecoroute::synth::{generate, Injection, Noise, SynthCar, Target};
+    let v = vehicle("camry-2018");
+    let spec = presets::preset("camry-2018").unwrap();
+    let routes = [("routes/cycles/udds.csv", 0.8), ("routes/thesis/town1.csv", 0.8), ("routes/cycles/hwfet.csv", 1.0), ("routes/thesis/bypass1.csv", 1.0)];
+    let rms = |log_engine_speed: bool| -> Vec<f64> {
+        let car = SynthCar { log_engine_speed, ..SynthCar::from_spec(&spec).unwrap() };
+        let cal = generate(&car, &calibration_target(), Injection::None, Noise { level: 1.0 }, 5);
+        assert_eq!(cal.csv.lines().next().unwrap().ends_with(",engine_speed_rpm"), log_engine_speed);
+        let (adj, _) = ecoroute::diagnosis::calibrate(&v, &measured::parse("cal.csv", &cal.csv).unwrap()).unwrap();
+        routes
+            .iter()
+            .map(|(route, _)| {
+                let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(route)).unwrap();
+                let trip = generate(&car, &Target::from_route(&route_csv::parse(route, &text).unwrap()), Injection::None, Noise { level: 1.0 }, 3);
+                let d = diagnose(&adj, &measured::parse("trip.csv", &trip.csv).unwrap(), None).unwrap();
+                assert_eq!(d.notes.iter().any(|n| n.contains("the log's engine speed is used")), log_engine_speed, "{:?}", d.notes);
+                let w = &d.windows;
+                (w.measured_kj.iter().zip(&w.simulated_kj).map(|(m, s)| (m - s).powi(2)).sum::<f64>() / w.measured_kj.len() as f64).sqrt()
+            })
+            .collect()
+    };
+    let (without, with) = (rms(false), rms(true));
+    for (((route, bound), a), b) in routes.iter().zip(&without).zip(&with) {
+        assert!(*b < bound * a, "{route}: window error {b:.1} kJ with the engine speed, {a:.1} kJ without (bound × {bound})");
+    }
+}

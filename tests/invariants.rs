@@ -256,3 +256,50 @@ fn an_accessory_load_the_diagnosis_adds_costs_an_engine_no_fuel_while_it_brakes(
         assert_eq!(simulate(&added, &r, &opts).unwrap().balance, simulate(&on, &r, &opts).unwrap().balance, "{id}");
     }
 }
+
+/// A logged engine speed (the diagnosis of a measured trip with an OBD
+/// engine speed): the engine runs at it. Logged at the model's own engine
+/// speed it gives the model's own fuel; a faster-turning engine (a lower
+/// gear held, a slipping converter) burns more, every balance still closes;
+/// a BEV ignores it.
+#[test]
+fn a_logged_engine_speed_runs_the_engine_and_its_own_speed_changes_nothing() {
+    use ecoroute::sim::{simulate_logged, EngineSpeedLog};
+    let r = route("routes/cycles/udds.csv");
+    let opts = SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true };
+    // The log as step-constant speeds: two samples just inside each step.
+    let log_of = |trace: &[ecoroute::sim::Step], scale: f64| {
+        let (mut t, mut w) = (Vec::new(), Vec::new());
+        for s in trace {
+            let rad = s.engine_speed_rpm * std::f64::consts::PI / 30.0 * scale;
+            for x in [s.time_s - s.dt_s + 1e-7, s.time_s - 1e-7] {
+                t.push(x);
+                w.push(rad);
+            }
+        }
+        EngineSpeedLog::new(&t, &w).unwrap()
+    };
+    for id in ["camry-2018", "fusion-2012"] {
+        let v = Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap();
+        let plain = simulate(&v, &r, &opts).unwrap();
+        let own = simulate_logged(&v, &r, &opts, Some(&log_of(&plain.trace, 1.0))).unwrap();
+        let (f0, f1) = (plain.summary.fuel_kj, own.summary.fuel_kj);
+        assert!((f1 - f0).abs() < 1e-4 * f0, "{id}: {f0} vs {f1} kJ at the model's own engine speed");
+        let fast = simulate_logged(&v, &r, &opts, Some(&log_of(&plain.trace, 1.3))).unwrap();
+        assert!(fast.summary.fuel_kj > 1.02 * f0, "{id}: {} kJ at 1.3 × the engine speed vs {f0}", fast.summary.fuel_kj);
+        for c in &fast.closure {
+            assert!(c.relative_error < 1e-9, "{id}: {} does not balance: {:e}", c.component, c.relative_error);
+        }
+        assert!(all_finite(&fast).is_ok());
+        // The engine runs at the logged speed wherever the car moves.
+        for (s, p) in fast.trace.iter().zip(&plain.trace) {
+            if s.case != ecoroute::balance::Case::Idle && p.engine_speed_rpm * 1.3 > 700.0 {
+                assert!((s.engine_speed_rpm - 1.3 * p.engine_speed_rpm).abs() < 1e-3 * s.engine_speed_rpm, "{id} at {} s: {} rpm", s.time_s, s.engine_speed_rpm);
+            }
+        }
+    }
+    let bev = Vehicle::from_spec(&presets::preset("leaf-2013").unwrap()).unwrap();
+    let plain = simulate(&bev, &r, &opts).unwrap();
+    let log = EngineSpeedLog::new(&[0.0, 5000.0], &[300.0, 300.0]).unwrap();
+    assert_eq!(simulate_logged(&bev, &r, &opts, Some(&log)).unwrap().summary.grid_kj, plain.summary.grid_kj);
+}

@@ -100,30 +100,31 @@ function undelta(a, where) {
   return out;
 }
 
-/** `{file, compact: {name, speed_cmps, grade_cpct, battery_dw, fuel_dw, torque_dnm}}` -> wire. */
+/** `{file, compact: {name, speed_cmps, grade_cpct, battery_dw, fuel_dw, torque_dnm, engine_rpm}}` -> wire. */
 function packTrip(t) {
   const c = t.compact;
   const w = { f: t.file, n: c.name, s: deltas(c.speed_cmps), g: deltas(c.grade_cpct) };
   if (c.battery_dw.length) w.b = deltas(c.battery_dw);
   if (c.fuel_dw.length) w.u = deltas(c.fuel_dw);
   if (c.torque_dnm?.length) w.q = deltas(c.torque_dnm);
+  if (c.engine_rpm?.length) w.r = deltas(c.engine_rpm);
   return w;
 }
 
 function unpackTrip(p, where) {
   if (!isObj(p)) fail(`${where}: expected an object`);
-  onlyKeys(p, ['f', 'n', 's', 'g', 'b', 'u', 'q'], where);
+  onlyKeys(p, ['f', 'n', 's', 'g', 'b', 'u', 'q', 'r'], where);
   const file = str(p.f, `${where}.file`, 255);
   const name = str(p.n, `${where}.name`, 500);
   const cols = {};
-  for (const [k, key] of [['s', 'speed_cmps'], ['g', 'grade_cpct'], ['b', 'battery_dw'], ['u', 'fuel_dw'], ['q', 'torque_dnm']]) {
-    const a = p[k] === undefined && (k === 'b' || k === 'u' || k === 'q') ? [] : p[k];
+  for (const [k, key] of [['s', 'speed_cmps'], ['g', 'grade_cpct'], ['b', 'battery_dw'], ['u', 'fuel_dw'], ['q', 'torque_dnm'], ['r', 'engine_rpm']]) {
+    const a = p[k] === undefined && (k === 'b' || k === 'u' || k === 'q' || k === 'r') ? [] : p[k];
     intArray(a, `${where}.${key}`);
     cols[key] = undelta(a, `${where}.${key}`);
   }
   const n = cols.speed_cmps.length;
   if (n < 3 || n > MAX_SAMPLES) fail(`${where}.speed_cmps: expected 3 to ${MAX_SAMPLES} samples, got ${n}`);
-  for (const key of ['grade_cpct', 'battery_dw', 'fuel_dw', 'torque_dnm']) {
+  for (const key of ['grade_cpct', 'battery_dw', 'fuel_dw', 'torque_dnm', 'engine_rpm']) {
     const m = cols[key].length;
     if (m !== n && !(m === 0 && key !== 'grade_cpct')) fail(`${where}.${key}: ${m} values for ${n} samples`);
   }

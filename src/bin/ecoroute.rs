@@ -53,8 +53,8 @@ USAGE:
   ecoroute pair --measured LOG --track GPX
                     writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL] [--torque]
-                 [--seed N]
-  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--json]
+                 [--engine-speed] [--seed N]
+  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--engine-speed] [--json]
 
   synth writes a synthetic measured trip (CSV) of a BEV or conventional preset
   driving ROUTE, from an independent forward-facing 10 Hz simulation, with one
@@ -62,13 +62,15 @@ USAGE:
   rolling_resistance=FACTOR, aero_drag=FACTOR or cold_start=AMBIENT_C;
   --set glider.ambient_c=C drives it on a day at C °C (default 24 °C for a BEV,
   22 °C for a conventional car; the log's ambient_c column says it); --torque
-  adds a BEV's motor torque column (motor_torque_nm).
+  adds a BEV's motor torque column (motor_torque_nm), --engine-speed a
+  conventional car's engine speed (engine_speed_rpm, as an OBD logger reads it).
   diagnose-check runs the diagnosis over synthetic measured trips of the
   i3-2014 and camry-2018 (an independent forward simulation with one effect
   injected, or none, withheld from the diagnosis) and prints the confusion
   matrix, magnitude errors and held-out gaps; with --torque the i3's logs also
   have the motor torque (as the TU Munich logs do), so its diagnoses split the
-  gap at the motor shaft.
+  gap at the motor shaft; with --engine-speed the Camry's logs also have the
+  engine speed, which the model's engine then runs at.
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -126,6 +128,7 @@ struct Args {
     validate_track: Option<String>,
     quick: bool,
     torque: bool,
+    engine_speed: bool,
     noise: Option<f64>,
     inject: Option<String>,
     seed: Option<f64>,
@@ -166,6 +169,7 @@ fn run() -> Result<(), Failure> {
             Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
             Long("quick") => a.quick = true,
             Long("torque") => a.torque = true,
+            Long("engine-speed") => a.engine_speed = true,
             Long("inject") => a.inject = Some(p.value()?.to_string_lossy().to_string()),
             Long("seed") => a.seed = Some(number("--seed", p.value()?)?),
             Long("noise") => a.noise = Some(number("--noise", p.value()?)?),
@@ -498,7 +502,8 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         Err(_) => 0,
         Ok(s) => s.trim().parse().map_err(|_| Error::input(SEED_OFFSET, format!("expected a whole number of at least 0, got `{s}`")))?,
     };
-    let r = diagnosis::check::run_with(&["i3-2014", "camry-2018"], noise, a.quick, offset, a.torque)?;
+    let logs = diagnosis::check::Logs { motor_torque: a.torque, engine_speed: a.engine_speed };
+    let r = diagnosis::check::run_with(&["i3-2014", "camry-2018"], noise, a.quick, offset, logs)?;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
         return Ok(());
@@ -521,7 +526,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
 fn cmd_synth(a: &Args) -> Result<(), Failure> {
     use ecoroute::synth::{self, Injection, Noise, SynthCar, Target};
     let spec = vehicle_spec(a)?;
-    let car = SynthCar { log_motor_torque: a.torque, ..SynthCar::from_spec(&spec)? };
+    let car = SynthCar { log_motor_torque: a.torque, log_engine_speed: a.engine_speed, ..SynthCar::from_spec(&spec)? };
     let [route] = a.routes.as_slice() else {
         return Err(Failure::Usage("synth needs exactly one --route FILE".into()));
     };

@@ -178,20 +178,31 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool) -> Result<CheckR
 /// Method work is tuned on other offsets than the reported set (0); the CLI
 /// takes it from `ECOROUTE_CHECK_SEED_OFFSET`.
 pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> Result<CheckReport> {
-    run_with(vehicle_ids, noise_level, quick, offset, false)
+    run_with(vehicle_ids, noise_level, quick, offset, Logs::default())
 }
 
-/// [`run_seeded`], with `torque`: the BEV's logs (calibration drive and test
-/// trips) also have the motor torque, as the TU Munich logs do, so its
-/// diagnoses split the gap at the motor shaft (`super::shaft`).
-pub fn run_with(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64, torque: bool) -> Result<CheckReport> {
+/// Channels the synthetic logs have beyond the standard set (speed,
+/// elevation, ambient and the energy channel).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Logs {
+    /// The BEV's logs also have the motor torque, as the TU Munich logs do,
+    /// so its diagnoses split the gap at the motor shaft (`super::shaft`).
+    pub motor_torque: bool,
+    /// The conventional car's logs also have the engine speed, as an OBD
+    /// logger reads it, which the model's engine then runs at.
+    pub engine_speed: bool,
+}
+
+/// [`run_seeded`] with more channels in the logs (calibration drive and
+/// test trips alike).
+pub fn run_with(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64, logs: Logs) -> Result<CheckReport> {
     let noise = Noise { level: noise_level };
     let mut cases = Vec::new();
     let mut calibrations = Vec::new();
     for (vi, id) in vehicle_ids.iter().enumerate() {
         let spec = crate::presets::preset(id)?;
         let v = Vehicle::from_spec(&spec)?;
-        let car = SynthCar { log_motor_torque: torque, ..SynthCar::from_spec(&spec)? };
+        let car = SynthCar { log_motor_torque: logs.motor_torque, log_engine_speed: logs.engine_speed, ..SynthCar::from_spec(&spec)? };
         let winter = SynthCar { ambient_c: Some(HEATER_DAY_C), ..car.clone() };
         let bev = v.engine.is_none();
         let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, offset + 1000 + vi as u64);

@@ -8,7 +8,7 @@ use crate::balance::Case;
 use crate::error::{Error, Result};
 use crate::io::measured::{FuelChannel, MeasuredTrip};
 use crate::route::Route;
-use crate::sim::{simulate, SimOptions, Step};
+use crate::sim::{simulate_logged, SimOptions, Step};
 use crate::vehicle::{PowertrainKind, Vehicle};
 
 /// Comparison window, s: long enough that sensor lag (≤ 1 s) and the
@@ -182,6 +182,9 @@ pub struct TripData {
     pub mean_ambient_c: Option<f64>,
     /// A calibration's discrepancy term, added to the model's energy.
     pub discrepancy: Option<Discrepancy>,
+    /// The log's engine speed, which a conventional car's engine is run at
+    /// (`sim::simulate_logged`); None without one, or for other powertrains.
+    pub engine_speed: Option<crate::sim::EngineSpeedLog>,
     /// A calibration's elevation-drift noise model, which the fits whiten for.
     pub drift: Option<super::noise::DriftNoise>,
 }
@@ -359,7 +362,22 @@ impl TripData {
         } else if let Some(t) = v.glider.ambient_c {
             notes.push(format!("no ambient temperature in the log: the model drives at the vehicle's {t:.1} °C (glider.ambient_c)"));
         }
-        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c, discrepancy: None, drift: None })
+        let engine_speed = match (&trip.engine_speed_rad_s, v.kind) {
+            (None, _) => None,
+            (Some(w), PowertrainKind::Conventional) => {
+                notes.push("the log's engine speed is used: the model's engine runs at it instead of at the gear of the thesis' shift schedule (3.3.6), so the car's own shifts, converter slip and shift timing are no longer a source of gap".into());
+                crate::sim::EngineSpeedLog::new(&t, w)
+            }
+            (Some(_), PowertrainKind::Phev) => {
+                notes.push("the log's engine speed is not used: a PHEV's engine follows the model's own mode and gear choice".into());
+                None
+            }
+            (Some(_), PowertrainKind::Bev) => {
+                notes.push("the log's engine speed is not used: the vehicle has no engine".into());
+                None
+            }
+        };
+        Ok(TripData { name: trip.name.clone(), route, channel, edges_s, measured_j, fold, weight, cum_t_s: t, cum_j, notes, mean_ambient_c, discrepancy: None, drift: None, engine_speed })
     }
 
     /// Simulates with the trace; the model's energy of the compared channel
@@ -377,7 +395,7 @@ impl TripData {
             }
             None => v,
         };
-        let trace = match simulate(v, &self.route, &opts) {
+        let trace = match simulate_logged(v, &self.route, &opts, self.engine_speed.as_ref()) {
             Ok(r) => r.trace,
             Err(_) => Vec::new(),
         };

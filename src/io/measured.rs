@@ -48,6 +48,9 @@ pub const DEFAULT_GRADE_WINDOW_M: f64 = 150.0;
 pub const JOIN_GAP_S: f64 = 1.0;
 /// Negative speed down to this is logger noise and set to 0, m/s.
 pub const NEGATIVE_SPEED_NOISE_MPS: f64 = 0.5;
+/// Highest engine speed accepted, rad/s (20,000 rpm: above any road
+/// engine's red line; a larger value is a unit mistake).
+pub const MAX_ENGINE_SPEED_RAD_S: f64 = 20_000.0 * std::f64::consts::PI / 30.0;
 /// Grades are clamped to ± this, %.
 pub const GRADE_LIMIT_PCT: f64 = 30.0;
 /// A time column whose first value is at least this many seconds is read
@@ -135,6 +138,10 @@ pub struct MeasuredTrip {
     /// speed it gives the power at the motor shaft, where the diagnosis
     /// splits the gap into the road's side and the powertrain's.
     pub motor_torque_nm: Option<Vec<f64>>,
+    /// Engine speed, rad/s (an OBD or CAN channel of a car with an engine):
+    /// with it the diagnosis runs the engine at the speed the car's own
+    /// gearbox and converter chose instead of the model's shift schedule.
+    pub engine_speed_rad_s: Option<Vec<f64>>,
     /// Which headers were used, and as what.
     pub columns: Vec<Column>,
     /// Headers present but not used.
@@ -189,9 +196,10 @@ enum Q {
     Fuel,
     Soc,
     MotorTorque,
+    EngineSpeed,
 }
 
-const ALL_Q: [Q; 11] = [Q::Time, Q::Speed, Q::Grade, Q::Elevation, Q::Ambient, Q::BatteryPower, Q::BatteryVoltage, Q::BatteryCurrent, Q::Fuel, Q::Soc, Q::MotorTorque];
+const ALL_Q: [Q; 12] = [Q::Time, Q::Speed, Q::Grade, Q::Elevation, Q::Ambient, Q::BatteryPower, Q::BatteryVoltage, Q::BatteryCurrent, Q::Fuel, Q::Soc, Q::MotorTorque, Q::EngineSpeed];
 
 impl Q {
     fn name(self) -> &'static str {
@@ -207,6 +215,7 @@ impl Q {
             Q::Fuel => "fuel",
             Q::Soc => "soc",
             Q::MotorTorque => "motor_torque",
+            Q::EngineSpeed => "engine_speed",
         }
     }
     /// The accepted units, for messages.
@@ -222,6 +231,7 @@ impl Q {
             Q::BatteryCurrent => "A",
             Q::Fuel => "g/s, kg/h (mass), cm³/s, ml/s, l/h, gal/h (volume), W or kW (fuel power)",
             Q::MotorTorque => "N·m or lbf·ft",
+            Q::EngineSpeed => "rpm (1/min) or rad/s",
         }
     }
 }
@@ -280,6 +290,8 @@ fn conv_for(q: Q, key: &str) -> Option<Conv> {
         (Q::Fuel, "kw") => fuel(FuelKind::Power, 1e3, "kW"),
         (Q::MotorTorque, "nm") => lin(1.0, "N·m"),
         (Q::MotorTorque, "lbft" | "ftlb" | "ftlbf" | "lbfft") => lin(NM_PER_LBF_FT, "lbf·ft"),
+        (Q::EngineSpeed, "rpm" | "1/min" | "r/min" | "rev/min" | "u/min" | "min1") => lin(std::f64::consts::PI / 30.0, "rpm"),
+        (Q::EngineSpeed, "rad/s" | "rads") => lin(1.0, "rad/s"),
         _ => return None,
     })
 }
@@ -297,6 +309,7 @@ fn default_conv(q: Q) -> Option<(Conv, bool)> {
         Q::BatteryCurrent => (lin(1.0, "A"), false),
         Q::Soc => (lin(1.0, "%"), false),
         Q::MotorTorque => (lin(1.0, "N·m"), true),
+        Q::EngineSpeed => (lin(std::f64::consts::PI / 30.0, "rpm"), true),
         Q::BatteryPower | Q::Fuel => return None,
     })
 }
@@ -352,6 +365,9 @@ const BATT_CURR: &[&str] = &["current", "curr", "amps", "amp", "i"];
 const MOTOR_CORE: &[&str] = &["motor", "mot", "em", "emachine", "edrive"];
 const MOTOR_EXTRA: &[&str] = &["traction", "drive", "electric", "elec", "e", "rear", "front", "shaft", "output", "out", "mech", "mechanical"];
 const TORQUE_WORDS: &[&str] = &["torque", "trq", "tq"];
+const ENGINE_CORE: &[&str] = &["engine", "eng", "crankshaft", "crank"];
+const ENGINE_EXTRA: &[&str] = &["obd", "can", "ice"];
+const RPM_WORDS: &[&str] = &["rpm", "revs"];
 const FUEL_CORE: &[&str] = &["fuel"];
 const FUEL_EXTRA: &[&str] = &[
     "rate", "flow", "flowrate", "consumption", "cons", "eng", "engine", "direct", "di", "port", "pfi", "total", "mass", "volume", "vol", "volumetric",
@@ -361,6 +377,7 @@ const FUEL_EXTRA: &[&str] = &[
 const VOCAB: &[&[&str]] = &[
     COMMON, TIME_CORE, TIME_EXTRA, SPEED_CORE, SPEED_EXTRA, GRADE_CORE, GRADE_EXTRA, ELEV_CORE, ELEV_EXTRA, AMB_CORE, AMB_EXTRA, SOC_CORE, SOC_EXTRA,
     BATT_CORE, BATT_EXTRA, BATT_POWER, BATT_VOLT, BATT_CURR, FUEL_CORE, FUEL_EXTRA, MOTOR_CORE, MOTOR_EXTRA, TORQUE_WORDS,
+    ENGINE_CORE, ENGINE_EXTRA, RPM_WORDS,
 ];
 
 fn in_vocab(w: &str) -> bool {
@@ -369,7 +386,7 @@ fn in_vocab(w: &str) -> bool {
 
 /// Unit suffixes of plain headers (`speed_kmh`, `time_s`): single words ...
 const SUFFIX_UNITS: &[&str] = &[
-    "s", "sec", "ms", "min", "h", "hr", "mps", "nm", "kmh", "kph", "kmph", "mph", "pct", "percent", "m", "ft", "c", "f", "k", "degc", "degf", "w", "kw", "v", "a",
+    "s", "sec", "ms", "min", "h", "hr", "mps", "nm", "rpm", "kmh", "kph", "kmph", "mph", "pct", "percent", "m", "ft", "c", "f", "k", "degc", "degf", "w", "kw", "v", "a",
     "gps", "ccps", "mlps", "lph", "kgph", "gph",
 ];
 /// ... and word pairs (`speed_km_h`).
@@ -386,6 +403,7 @@ const SUFFIX_PAIRS: &[(&str, &str, &str)] = &[
     ("gal", "h", "gal/h"),
     ("deg", "c", "degc"),
     ("deg", "f", "degf"),
+    ("rad", "s", "rad/s"),
 ];
 
 /// Lower-case words of a name; a word made of two known words
@@ -503,6 +521,14 @@ fn quantity_of(words: &[String], unit_key: Option<&str>) -> Option<Q> {
     // A motor's torque only: an engine's or a wheel's is not the motor shaft.
     if has(MOTOR_CORE) && has(TORQUE_WORDS) && only(&[MOTOR_CORE, MOTOR_EXTRA, TORQUE_WORDS]) {
         return Some(Q::MotorTorque);
+    }
+    // An engine's speed (`Engine Speed [rpm]`, `EngineRPM`, `eng_spd_rpm`),
+    // or a bare `RPM` (how OBD loggers name it); a motor's speed is not one.
+    let rpm_unit = unit_key.is_some_and(|k| conv_for(Q::EngineSpeed, k).is_some());
+    if (has(ENGINE_CORE) && (has(SPEED_CORE) || has(RPM_WORDS) || rpm_unit) && only(&[ENGINE_CORE, ENGINE_EXTRA, SPEED_CORE, RPM_WORDS]))
+        || (has(RPM_WORDS) && only(&[RPM_WORDS, ENGINE_EXTRA]))
+    {
+        return Some(Q::EngineSpeed);
     }
     if has(TIME_CORE) && only(&[TIME_CORE, TIME_EXTRA]) {
         return Some(Q::Time);
@@ -871,6 +897,20 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
         }
         tq
     });
+    let engine_speed_rad_s = match take(Q::EngineSpeed) {
+        Some((w, header, conv)) => {
+            if let Some(k) = w.iter().position(|x| !(0.0..=MAX_ENGINE_SPEED_RAD_S).contains(x)) {
+                let raw = (w[k] - conv.offset) / conv.scale;
+                return Err(Error::line(
+                    file,
+                    lines_of_rows[k],
+                    format!("column `{header}`: engine speed {} {} is outside 0…{:.0} rpm", show(raw), conv.unit, crate::units::rpm(MAX_ENGINE_SPEED_RAD_S)),
+                ));
+            }
+            Some(w)
+        }
+        None => None,
+    };
     let fuel = take(Q::Fuel).map(|(v, _, conv)| match conv.fuel {
         Some(FuelKind::Mass) => FuelChannel::MassGps(v),
         Some(FuelKind::Volume) => FuelChannel::VolumeCcps(v),
@@ -902,7 +942,7 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         super::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, columns, ignored, notes })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes })
 }
 
 /// A motor torque logged negative while driving is turned round, with a
@@ -1243,6 +1283,10 @@ impl MeasuredTrip {
         if let Some(s) = &self.motor_torque_nm {
             cols.push(("motor_torque_nm", s));
         }
+        let rpm: Option<Vec<f64>> = self.engine_speed_rad_s.as_ref().map(|w| w.iter().map(|&x| crate::units::rpm(x)).collect());
+        if let Some(s) = &rpm {
+            cols.push(("engine_speed_rpm", s));
+        }
         let one_line = |s: &str| s.replace(['\n', '\r'], " ");
         let mut out = format!("# name: {}\n", one_line(&self.name));
         for n in notes {
@@ -1297,6 +1341,8 @@ impl MeasuredTrip {
         let has_ambient = |t: &MeasuredTrip| t.ambient_c.is_some();
         let has_soc = |t: &MeasuredTrip| t.soc_pct.is_some();
         let has_torque = |t: &MeasuredTrip| t.motor_torque_nm.is_some();
+        let has_engine_speed = |t: &MeasuredTrip| t.engine_speed_rad_s.is_some();
+        let keep_engine_speed = trips.iter().all(has_engine_speed);
         let keep_ambient = trips.iter().all(has_ambient);
         let keep_soc = trips.iter().all(has_soc);
         let keep_torque = trips.iter().all(has_torque);
@@ -1314,11 +1360,12 @@ impl MeasuredTrip {
             fuel: None,
             soc_pct: keep_soc.then(Vec::new),
             motor_torque_nm: keep_torque.then(Vec::new),
+            engine_speed_rad_s: keep_engine_speed.then(Vec::new),
             columns: first.columns.clone(),
             ignored: Vec::new(),
             notes: vec![format!("{} trips joined end to end, {} s apart: {}", trips.len(), show(JOIN_GAP_S), list.join(", "))],
         };
-        for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque)] {
+        for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque), ("engine speed", &has_engine_speed, keep_engine_speed)] {
             if !kept && trips.iter().any(has) {
                 let lacking = trips.iter().filter(|t| !has(t)).count();
                 out.notes.push(format!("{what} left out: {} ha{} none", names(&|t| !has(t)), if lacking == 1 { "s" } else { "ve" }));
@@ -1341,6 +1388,7 @@ impl MeasuredTrip {
             ext(&mut out.battery_power_w, t.battery_power_w.as_ref());
             ext(&mut out.soc_pct, t.soc_pct.as_ref());
             ext(&mut out.motor_torque_nm, t.motor_torque_nm.as_ref());
+            ext(&mut out.engine_speed_rad_s, t.engine_speed_rad_s.as_ref());
             ext(&mut fuel, t.fuel.as_ref().map(|f| match f {
                 FuelChannel::MassGps(v) | FuelChannel::VolumeCcps(v) | FuelChannel::PowerW(v) => v,
             }));
@@ -1418,6 +1466,7 @@ impl MeasuredTrip {
         out.battery_power_w = self.battery_power_w.as_deref().map(mean);
         out.soc_pct = self.soc_pct.as_deref().map(mean);
         out.motor_torque_nm = self.motor_torque_nm.as_deref().map(mean);
+        out.engine_speed_rad_s = self.engine_speed_rad_s.as_deref().map(mean);
         out.fuel = self.fuel.as_ref().map(|f| match f {
             FuelChannel::MassGps(v) => FuelChannel::MassGps(mean(v)),
             FuelChannel::VolumeCcps(v) => FuelChannel::VolumeCcps(mean(v)),
@@ -1849,6 +1898,55 @@ mod tests {
         assert!(j.motor_torque_nm.is_none() && j.notes.iter().any(|n| n.contains("motor torque left out")), "{:?}", j.notes);
     }
 
+    #[test]
+    fn engine_speed_is_read_by_name_and_unit() {
+        let rad = std::f64::consts::PI / 30.0;
+        // OBD and CAN spellings, rpm written several ways, rad/s, a bare `RPM`.
+        for (h, scale) in [
+            ("Engine Speed [rpm]", rad),
+            ("engine_speed_rpm", rad),
+            ("EngineRPM", rad),
+            ("Eng_Spd [1/min]", rad),
+            ("engine_rpm", rad),
+            ("RPM", rad),
+            ("OBD Engine RPM", rad),
+            ("crankshaft speed [rad/s]", 1.0),
+        ] {
+            let t = parse("e.csv", &format!("time_s,speed_mps,fuel_rate_gps,{h}\n0,0,0.2,650\n1,2,1,1200\n2,4,1,1500\n")).unwrap();
+            let w = t.engine_speed_rad_s.as_ref().unwrap_or_else(|| panic!("{h}: {:?} {:?}", t.ignored, t.notes));
+            assert!(approx(w[1], 1200.0 * scale, 1e-9), "{h}: {w:?}");
+            assert!(t.columns.iter().any(|c| c.quantity == "engine_speed"), "{h}");
+        }
+        // A motor's or a wheel's speed is not the engine's; the vehicle speed stays the speed.
+        for h in ["Motor Speed [rpm]", "Wheel Speed [rpm]"] {
+            let t = parse("e.csv", &format!("time_s,speed_mps,fuel_rate_gps,{h}\n0,0,0.2,650\n1,2,1,1200\n")).unwrap();
+            assert!(t.engine_speed_rad_s.is_none() && t.ignored.iter().any(|i| i == h), "{h}");
+        }
+        // No unit: rpm, with a note; a unit that is not a speed's: refused by name.
+        let t = parse("e.csv", "time_s,speed_mps,fuel_rate_gps,engine speed\n0,0,0.2,650\n1,2,1,1200\n").unwrap();
+        assert!(approx(t.engine_speed_rad_s.as_ref().unwrap()[1], 1200.0 * rad, 1e-9));
+        assert!(t.notes.iter().any(|n| n.contains("engine_speed taken as rpm")), "{:?}", t.notes);
+        let t = parse("e.csv", "time_s,speed_mps,fuel_rate_gps,Engine Speed [km/h]\n0,0,0.2,650\n1,2,1,1200\n").unwrap();
+        assert!(t.engine_speed_rad_s.is_none() && t.notes.iter().any(|n| n.contains("rpm (1/min) or rad/s")), "{:?}", t.notes);
+        // Negative, or beyond any engine (a unit mistake): an error naming the line and the value.
+        let e = err("e.csv", "time_s,speed_mps,fuel_rate_gps,engine_speed_rpm\n0,0,0.2,650\n1,2,1,-5\n");
+        assert!(e.starts_with("e.csv: line 3:") && e.contains("engine speed -5 rpm") && e.contains("0…20000 rpm"), "{e}");
+        let e = err("e.csv", "time_s,speed_mps,fuel_rate_gps,engine_speed_rpm\n0,0,0.2,650\n1,2,1,250000\n");
+        assert!(e.starts_with("e.csv: line 3:"), "{e}");
+        // Written and read back; kept by resampling and by a join of trips that all have it.
+        let e3 = || parse("e.csv", "time_s,speed_mps,fuel_rate_gps,engine_speed_rpm\n0,0,0.2,650\n1,2,1,1200\n2,4,1,1500\n3,4,0.8,1400\n").unwrap();
+        let back = parse("e.csv", &e3().to_csv(&[])).unwrap();
+        let (a, b) = (back.engine_speed_rad_s.unwrap(), e3().engine_speed_rad_s.unwrap());
+        assert!(a.iter().zip(&b).all(|(x, y)| approx(*x, *y, 1e-9)), "{a:?} {b:?}");
+        assert_eq!(e3().resampled(2.0).engine_speed_rad_s.map(|v| v.len()), Some(2));
+        let j = MeasuredTrip::join(&[e3(), e3()]).unwrap();
+        assert_eq!(j.engine_speed_rad_s.map(|v| v.len()), Some(2 * e3().len()));
+        let mut without = e3();
+        without.engine_speed_rad_s = None;
+        let j = MeasuredTrip::join(&[e3(), without]).unwrap();
+        assert!(j.engine_speed_rad_s.is_none() && j.notes.iter().any(|n| n.contains("engine speed left out")), "{:?}", j.notes);
+    }
+
     fn t2() -> MeasuredTrip {
         parse("t2.csv", "time_s,speed_mps,battery_power_kw,motor_torque_nm\n0,0,1,0\n1,2,5,100\n2,4,5,100\n3,4,1,10\n4,2,-3,-50\n5,0,0.5,0\n").unwrap()
     }
@@ -1868,6 +1966,7 @@ mod tests {
             fuel: None,
             soc_pct: None,
             motor_torque_nm: None,
+            engine_speed_rad_s: None,
             columns: vec![],
             ignored: vec![],
             notes: vec![],

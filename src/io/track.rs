@@ -129,6 +129,7 @@ pub fn with_track(log: &MeasuredTrip, track: &TimedTrack) -> Result<MeasuredTrip
     }
     out.soc_pct = log.soc_pct.as_deref().map(slice);
     out.motor_torque_nm = log.motor_torque_nm.as_deref().map(slice);
+    out.engine_speed_rad_s = log.engine_speed_rad_s.as_deref().map(slice);
     if log.speed_mps.is_empty() {
         if let (Some(tq), Some(c)) = (out.motor_torque_nm.as_mut(), log.columns.iter().find(|c| c.quantity == "motor_torque")) {
             measured::orient_motor_torque(&out.time_s, &out.speed_mps, tq, &c.header, &mut notes);

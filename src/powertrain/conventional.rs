@@ -32,7 +32,8 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
         let w = speed_in(g);
         (100.0 * f.trans_in / w / e.wot_torque_nm(w)).clamp(0.0, 100.0)
     };
-    let g = t.select_gear(st.gear, d.v_mean_mps, throttle_in);
+    let logged = d.engine_rad_s.filter(|w| !idle && w.is_finite());
+    let g = if logged.is_none() { t.select_gear(st.gear, d.v_mean_mps, throttle_in) } else { st.gear };
     // The diagnosis' added load: on the engine, except while braking, when
     // the braking power drives it (as far as it reaches) back through the
     // driveline and gearbox to the engine in overrun, and the friction
@@ -47,13 +48,27 @@ pub fn step(v: &Vehicle, st: &mut State, d: &Demand, w: &mut Warnings) -> Flows 
         f.trans_in -= back;
     }
     let p_out = f.trans_in + v.accessory_w + extra;
-    let g = t.kickdown(
-        g,
-        |g| f.trans_in > 0.0 && p_out / speed_in(g) > e.wot_torque_nm(speed_in(g)) * (1.0 + 1e-9),
-        |g| t.gear_ratios[g] * d.shaft_rad_s <= e.max_speed_rad_s,
-    );
-    st.set_gear(g);
-    let w_e = speed_in(g);
+    let w_e = match logged {
+        // A logged engine speed (the diagnosis of a measured trip): the
+        // engine runs where the car's own gearbox, converter and shift
+        // timing put it, not at the schedule's gear; the gear reported is
+        // the one whose ratio is nearest (a slipping converter lies between).
+        Some(w) => {
+            let w = w.max(e.idle_speed_rad_s);
+            let near = (0..t.gear_ratios.len()).min_by(|&a, &b| (t.gear_ratios[a] * d.shaft_rad_s - w).abs().total_cmp(&(t.gear_ratios[b] * d.shaft_rad_s - w).abs())).unwrap_or(0);
+            st.set_gear(near);
+            w
+        }
+        None => {
+            let g = t.kickdown(
+                g,
+                |g| f.trans_in > 0.0 && p_out / speed_in(g) > e.wot_torque_nm(speed_in(g)) * (1.0 + 1e-9),
+                |g| t.gear_ratios[g] * d.shaft_rad_s <= e.max_speed_rad_s,
+            );
+            st.set_gear(g);
+            speed_in(g)
+        }
+    };
     match d.case {
         Case::Idle => f.eng_idle = e.idle_power_w,
         Case::Brake => f.eng_decel = e.decel_power_w,

@@ -25,6 +25,10 @@ pub struct Demand {
     /// Where the step ends, for warnings.
     pub distance_m: f64,
     pub time_s: f64,
+    /// The engine speed a measured trip logged over this step, rad/s
+    /// (`sim::EngineSpeedLog`); None in the thesis' model, where the shift
+    /// schedule sets it.
+    pub engine_rad_s: Option<f64>,
 }
 
 /// Wheels to drive shaft (3.2, 3.3.2, 3.4.2): glider rows, regenerative

@@ -95,6 +95,9 @@ pub struct SynthCar {
     /// A BEV's log also has the motor's torque (`motor_torque_nm`, as the
     /// TU Munich logs have it from the CAN bus); off by default.
     pub log_motor_torque: bool,
+    /// A conventional car's log also has the engine speed
+    /// (`engine_speed_rpm`, as an OBD logger reads it); off by default.
+    pub log_engine_speed: bool,
 }
 
 fn positive(ctx: &str, field: &str, v: f64) -> Result<f64> {
@@ -152,6 +155,7 @@ impl SynthCar {
                 let soc0 = (b.soc_initial_pct / 100.0).clamp(0.05, 1.0);
                 Ok(SynthCar {
                     log_motor_torque: false,
+                    log_engine_speed: false,
                     ambient_c: g.ambient_c,
                     id: spec.id.clone(),
                     mass_kg,
@@ -194,6 +198,7 @@ impl SynthCar {
                 let eng_side = J_ENGINE_PER_L * disp * (mid * final_drive).powi(2) / r2;
                 Ok(SynthCar {
                     log_motor_torque: false,
+                    log_engine_speed: false,
                     ambient_c: g.ambient_c,
                     id: spec.id.clone(),
                     mass_kg,

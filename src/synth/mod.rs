@@ -230,7 +230,7 @@ fn measured(car: &SynthCar, run: &drive::Run, noise: Noise, seed: u64) -> (Strin
     let level = if noise.level.is_finite() { noise.level.max(0.0) } else { 0.0 };
     match &car.drive {
         Drive::Bev(_) => sensors::bev_csv(run, level, seed, car.log_motor_torque),
-        Drive::Conventional(p) => sensors::conv_csv(run, level, seed, p.density_g_per_cc, p.engine.lhv_j_per_kg),
+        Drive::Conventional(p) => sensors::conv_csv(run, level, seed, p.density_g_per_cc, p.engine.lhv_j_per_kg, car.log_engine_speed),
     }
 }
 

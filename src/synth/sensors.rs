@@ -31,6 +31,11 @@ pub const TORQUE_SIGMA_NM: f64 = 1.0;
 pub const TORQUE_Q_NM: f64 = 1.0;
 /// Its own random stream, so the other channels do not change with it.
 const STREAM_TORQUE: u64 = 3;
+/// Engine speed as an OBD logger reads it (PID 0x0C): a snapshot at each
+/// logged second, σ at level 1 and resolution, rpm.
+pub const ENGINE_RPM_SIGMA: f64 = 5.0;
+pub const ENGINE_RPM_Q: f64 = 1.0;
+const STREAM_ENGINE_SPEED: u64 = 4;
 
 fn quant(x: f64, q: f64, on: bool) -> f64 {
     if on {
@@ -104,7 +109,11 @@ pub fn bev_csv(run: &Run, level: f64, seed: u64, torque: bool) -> (String, f64) 
 
 /// Conventional CSV at 1 Hz (like the ANL D3 files: the fuel value at t is the
 /// mean flow over (t − 1, t]) and the measured fuel energy Σ_{t ≥ 1} flow·1 s·ρ·LHV, J.
-pub fn conv_csv(run: &Run, level: f64, seed: u64, density_g_per_cc: f64, lhv_j_per_kg: f64) -> (String, f64) {
+/// With `engine_speed`, a last column `engine_speed_rpm` (the OBD snapshot
+/// at each second: ±[`ENGINE_RPM_SIGMA`] noise, [`ENGINE_RPM_Q`] steps;
+/// drawn after every other channel's noise, so the other columns are those
+/// of a log without it).
+pub fn conv_csv(run: &Run, level: f64, seed: u64, density_g_per_cc: f64, lhv_j_per_kg: f64, engine_speed: bool) -> (String, f64) {
     let on = level > 0.0;
     let mut rng = Rng::new(seed, STREAM_SENSORS);
     let mut drift = Ou::new(&mut rng, ELEV_DRIFT_SIGMA_M * level, ELEV_DRIFT_TAU_S, 1.0);
@@ -113,7 +122,11 @@ pub fn conv_csv(run: &Run, level: f64, seed: u64, density_g_per_cc: f64, lhv_j_p
     let per_s = (1.0 / DT_S).round() as usize;
     let mut out = String::with_capacity(run.samples.len() / per_s * 40 + 100);
     out.push_str(CONV_HEADER);
+    if engine_speed {
+        out.push_str(",engine_speed_rpm");
+    }
     out.push('\n');
+    let mut rng_rpm = Rng::new(seed, STREAM_ENGINE_SPEED);
     let mut energy = 0.0;
     let rows = (run.samples.len() - 1) / per_s;
     for sec in 0..=rows {
@@ -128,10 +141,15 @@ pub fn conv_csv(run: &Run, level: f64, seed: u64, density_g_per_cc: f64, lhv_j_p
             energy += flow * density_g_per_cc * lhv_j_per_kg / 1000.0;
         }
         if on {
-            out.push_str(&format!("{sec},{speed_mph:.2},{elev:.0},{flow:.3},{amb:.1}\n"));
+            out.push_str(&format!("{sec},{speed_mph:.2},{elev:.0},{flow:.3},{amb:.1}"));
         } else {
-            out.push_str(&format!("{sec},{speed_mph:.4},{elev:.3},{flow:.6},{amb:.2}\n"));
+            out.push_str(&format!("{sec},{speed_mph:.4},{elev:.3},{flow:.6},{amb:.2}"));
         }
+        if engine_speed {
+            let n = quant((s.engine_rpm + ENGINE_RPM_SIGMA * level * rng_rpm.normal()).max(0.0), ENGINE_RPM_Q, on);
+            out.push_str(&format!(",{n}"));
+        }
+        out.push('\n');
     }
     (out, energy)
 }
