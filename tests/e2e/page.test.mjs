@@ -433,6 +433,10 @@ const NO_ENERGY = path.join(FIX, 'measured-no-energy.csv');
 // with accessory_power=2500 (seed 21) and HWFET without an effect (seed 22), reduced to 1 Hz (fixtures/to1hz.py).
 const TORQUE_TRIP = path.join(FIX, 'i3-town1-heater-2500w-torque.csv');
 const TORQUE_CALIB = path.join(FIX, 'i3-hwfet-calibration-torque.csv');
+// Conventional logs with the engine speed, as an OBD logger reads it: `ecoroute synth --engine-speed`
+// camry-2018, Town 1 with accessory_power=2500 (seed 31) and UDDS without an effect (seed 32), 1 Hz as written.
+const RPM_TRIP = path.join(FIX, 'camry-town1-heater-2500w-engine-speed.csv');
+const RPM_CALIB = path.join(FIX, 'camry-udds-calibration-engine-speed.csv');
 // ecoroute synth i3-2014, Bypass 1 (steady 45 mph), rolling_resistance=1.3, seed 11, reduced to 1 Hz:
 // at one steady speed extra tyre drag and a headwind are the same constant force. (Seed 7 tied until
 // the model drove at the logged ambient; then headwind scored 6 % better than rolling resistance, just
@@ -595,6 +599,37 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   assert.equal(await verdictName(fresh), 'accessory_power');
   assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side]').count(), 2);
   assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side=powertrain] .side-verdict').textContent(), 'accessory_power');
+  await ctx.close();
+});
+
+test("a log with the engine speed: the model's engine runs at it, the heater is found, kept through the link", async (t) => {
+  const ctx0 = await context();
+  const page = await open(ctx0);
+  await page.waitForSelector('[data-testid=ranking] > *');
+  await diagnoseUpload(page, 'camry-2018', RPM_TRIP, RPM_CALIB);
+  assert.equal(await errorText(page), '');
+  assert.equal(await verdictName(page), 'accessory_power');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  t.diagnostic(fitted);
+  const w = number(fitted.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  // The CLI fits 2,821 W on these two files (2,855 W with the column cut off).
+  assert.ok(Math.abs(w - 2500) <= 0.2 * 2500, `${w} W (2500 W injected)`);
+  const usedNote = /the log's engine speed is used/;
+  assert.match(await page.textContent('.diag-notes'), usedNote);
+  assert.match(await page.textContent('[data-testid=calibration-notes]'), usedNote);
+  const link = await shareUrl(page);
+  t.diagnostic(`link with the engine speed: ${link.length} characters`);
+  assert.ok(link.length <= 16384);
+  await ctx0.close();
+  // a fresh page from the link: the 1 Hz copy keeps the engine speed
+  const ctx = await context();
+  const fresh = await open(ctx, link.slice(server.url.length));
+  await diagDone(fresh);
+  assert.equal(await errorText(fresh), '');
+  assert.equal(await verdictName(fresh), 'accessory_power');
+  assert.match(await fresh.textContent('.diag-notes'), usedNote);
+  const w2 = number((await fresh.textContent('[data-testid=verdict-fitted]')).match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  assert.ok(Math.abs(w2 - w) <= 0.03 * w, `${w2} W from the link, ${w} W from the files`);
   await ctx.close();
 });
 
