@@ -22,6 +22,12 @@ fn cycle(name: &str) -> Route {
 /// The model's own trip on a cycle as a 10 Hz measured-trip CSV: speed
 /// interpolated linearly, the channel's power held over each step.
 fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> String {
+    model_trip_csv_logging(v, r, effects, false)
+}
+
+/// [`model_trip_csv`], with `engine_speed` also the model's own engine speed
+/// (`engine_speed_rpm`).
+fn model_trip_csv_logging(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)], engine_speed: bool) -> String {
     let mut v = v.clone();
     for &(e, x) in effects {
         e.apply(&mut v, x);
@@ -30,7 +36,8 @@ fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> Stri
     let route = Route::from_cycle("model-trip", &t, &s, None).unwrap();
     let res = simulate(&v, &route, &SimOptions::default()).unwrap();
     let bev = v.engine.is_none();
-    let mut out = String::from(if bev { "time_s,speed_mps,battery_power_kw\n" } else { "time_s,speed_mps,fuel_power_kw\n" });
+    let mut out = String::from(if bev { "time_s,speed_mps,battery_power_kw" } else { "time_s,speed_mps,fuel_power_kw" });
+    out += if engine_speed { ",engine_speed_rpm\n" } else { "\n" };
     let end = *t.last().unwrap();
     let mut k = 0usize;
     let n = (end * 10.0).round() as usize;
@@ -44,7 +51,11 @@ fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> Stri
         let j = t.partition_point(|&x| x <= ti).clamp(1, t.len() - 1);
         let (t0, t1) = (t[j - 1], t[j]);
         let sp = s[j - 1] + (s[j] - s[j - 1]) * ((ti - t0) / (t1 - t0)).clamp(0.0, 1.0);
-        out += &format!("{ti:.1},{sp:.4},{:.6}\n", p / 1000.0);
+        out += &format!("{ti:.1},{sp:.4},{:.6}", p / 1000.0);
+        if engine_speed {
+            out += &format!(",{:.3}", st.engine_speed_rpm);
+        }
+        out.push('\n');
     }
     out
 }
@@ -165,6 +176,24 @@ fn the_model_as_its_own_measurement_needs_no_effect() {
         let d = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
         assert!(d.gap_before_pct.abs() < 0.5, "{id}: gap {}", d.gap_before_pct);
         assert_eq!(d.verdict, "none", "{id}: {} ({})", d.verdict, d.verdict_reason);
+    }
+}
+
+/// The model as its own measurement with its own engine speed logged: the
+/// conventional engine runs at it and still needs no effect; a BEV's log
+/// with an engine speed column says it is not used.
+#[test]
+fn the_model_with_its_own_engine_speed_logged_needs_no_effect() {
+    for (id, c) in [("camry-2018", "udds"), ("camry-2018", "hwfet"), ("i3-2014", "udds")] {
+        let v = vehicle(id);
+        let csv = model_trip_csv_logging(&v, &cycle(c), &[], true);
+        let trip = measured::parse("model-trip.csv", &csv).unwrap();
+        assert!(trip.engine_speed_rad_s.is_some());
+        let d = diagnose(&Adjusted::new(&v), &trip, None).unwrap();
+        assert!(d.gap_before_pct.abs() < 0.5, "{id} {c}: gap {}", d.gap_before_pct);
+        assert_eq!(d.verdict, "none", "{id} {c}: {} ({})", d.verdict, d.verdict_reason);
+        let note = if v.engine.is_some() { "the log's engine speed is used" } else { "the log's engine speed is not used: the vehicle has no engine" };
+        assert!(d.notes.iter().any(|n| n.contains(note)), "{id}: {:?}", d.notes);
     }
 }
 
