@@ -19,6 +19,10 @@ fn main() {
             e.0 += 1;
         }
     }
+    for c in &r.calibrations {
+        let list: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
+        println!("calibration: {} (gap {:+.1} % -> {:+.1} %, band ±{:.1} %)", list.join(", "), c.gap_before_pct, c.gap_after_pct, c.noise_gap_pct);
+    }
     println!("{}", r.confusion_markdown());
     if std::env::var("CASES").is_ok() {
         for c in &r.cases {
