@@ -617,6 +617,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   const usedNote = /the log's engine speed is used/;
   assert.match(await page.textContent('.diag-notes'), usedNote);
   assert.match(await page.textContent('[data-testid=calibration-notes]'), usedNote);
+  await shot(page, '18-diagnosis-engine-speed');
   const link = await shareUrl(page);
   t.diagnostic(`link with the engine speed: ${link.length} characters`);
   assert.ok(link.length <= 16384);
