@@ -427,7 +427,7 @@ impl CompactTrip {
             c.torque_dnm = per_second(tq, 0.1);
         }
         if let Some(w) = &trip.engine_speed_rad_s {
-            c.engine_rpm = per_second(w, std::f64::consts::PI / 30.0);
+            c.engine_rpm = per_second(w, crate::units::rad_per_s(1.0));
         }
         Ok(c)
     }

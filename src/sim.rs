@@ -352,15 +352,7 @@ impl EngineSpeedLog {
         if n < 2 {
             return None;
         }
-        let mut angle_rad = Vec::with_capacity(n);
-        let mut acc = 0.0;
-        for k in 0..n {
-            if k > 0 {
-                acc += 0.5 * (rad_s[k] + rad_s[k - 1]) * (t_s[k] - t_s[k - 1]);
-            }
-            angle_rad.push(acc);
-        }
-        Some(EngineSpeedLog { t_s: t_s[..n].to_vec(), angle_rad })
+        Some(EngineSpeedLog { t_s: t_s[..n].to_vec(), angle_rad: crate::io::cumulative(&t_s[..n], &rad_s[..n]) })
     }
     /// The mean engine speed over [t0, t1], rad/s; None outside the log.
     pub fn mean_rad_s(&self, t0: f64, t1: f64) -> Option<f64> {

@@ -271,7 +271,7 @@ fn a_logged_engine_speed_runs_the_engine_and_its_own_speed_changes_nothing() {
     let log_of = |trace: &[ecoroute::sim::Step], scale: f64| {
         let (mut t, mut w) = (Vec::new(), Vec::new());
         for s in trace {
-            let rad = s.engine_speed_rpm * std::f64::consts::PI / 30.0 * scale;
+            let rad = ecoroute::units::rad_per_s(s.engine_speed_rpm) * scale;
             for x in [s.time_s - s.dt_s + 1e-7, s.time_s - 1e-7] {
                 t.push(x);
                 w.push(rad);

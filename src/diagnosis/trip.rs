@@ -241,20 +241,7 @@ fn window_weights(measured_j: &[f64]) -> Vec<f64> {
     measured_j.iter().map(|e| 1.0 / (floor * floor + (RELATIVE_SIGMA * e).powi(2))).collect()
 }
 
-/// Cumulative trapezoidal integral.
-pub fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
-    let mut out = Vec::with_capacity(t.len());
-    let mut acc = 0.0;
-    for k in 0..t.len() {
-        if k > 0 {
-            acc += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
-        }
-        out.push(acc);
-    }
-    out
-}
-
-pub use crate::io::interp;
+pub use crate::io::{cumulative, interp};
 
 /// Centred means of `y` at whole seconds (a 10 Hz log becomes 1 Hz).
 fn to_1hz(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {

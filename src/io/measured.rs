@@ -48,9 +48,9 @@ pub const DEFAULT_GRADE_WINDOW_M: f64 = 150.0;
 pub const JOIN_GAP_S: f64 = 1.0;
 /// Negative speed down to this is logger noise and set to 0, m/s.
 pub const NEGATIVE_SPEED_NOISE_MPS: f64 = 0.5;
-/// Highest engine speed accepted, rad/s (20,000 rpm: above any road
-/// engine's red line; a larger value is a unit mistake).
-pub const MAX_ENGINE_SPEED_RAD_S: f64 = 20_000.0 * std::f64::consts::PI / 30.0;
+/// Highest engine speed accepted, rpm: above any road engine's red line;
+/// a larger value is a unit mistake.
+pub const MAX_ENGINE_SPEED_RPM: f64 = 20_000.0;
 /// Grades are clamped to ± this, %.
 pub const GRADE_LIMIT_PCT: f64 = 30.0;
 /// A time column whose first value is at least this many seconds is read
@@ -290,7 +290,7 @@ fn conv_for(q: Q, key: &str) -> Option<Conv> {
         (Q::Fuel, "kw") => fuel(FuelKind::Power, 1e3, "kW"),
         (Q::MotorTorque, "nm") => lin(1.0, "N·m"),
         (Q::MotorTorque, "lbft" | "ftlb" | "ftlbf" | "lbfft") => lin(NM_PER_LBF_FT, "lbf·ft"),
-        (Q::EngineSpeed, "rpm" | "1/min" | "r/min" | "rev/min" | "u/min" | "min1") => lin(std::f64::consts::PI / 30.0, "rpm"),
+        (Q::EngineSpeed, "rpm" | "1/min" | "r/min" | "rev/min" | "u/min" | "min1") => lin(crate::units::rad_per_s(1.0), "rpm"),
         (Q::EngineSpeed, "rad/s" | "rads") => lin(1.0, "rad/s"),
         _ => return None,
     })
@@ -309,7 +309,7 @@ fn default_conv(q: Q) -> Option<(Conv, bool)> {
         Q::BatteryCurrent => (lin(1.0, "A"), false),
         Q::Soc => (lin(1.0, "%"), false),
         Q::MotorTorque => (lin(1.0, "N·m"), true),
-        Q::EngineSpeed => (lin(std::f64::consts::PI / 30.0, "rpm"), true),
+        Q::EngineSpeed => (lin(crate::units::rad_per_s(1.0), "rpm"), true),
         Q::BatteryPower | Q::Fuel => return None,
     })
 }
@@ -899,12 +899,12 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
     });
     let engine_speed_rad_s = match take(Q::EngineSpeed) {
         Some((w, header, conv)) => {
-            if let Some(k) = w.iter().position(|x| !(0.0..=MAX_ENGINE_SPEED_RAD_S).contains(x)) {
+            if let Some(k) = w.iter().position(|x| !(0.0..=crate::units::rad_per_s(MAX_ENGINE_SPEED_RPM)).contains(x)) {
                 let raw = (w[k] - conv.offset) / conv.scale;
                 return Err(Error::line(
                     file,
                     lines_of_rows[k],
-                    format!("column `{header}`: engine speed {} {} is outside 0…{:.0} rpm", show(raw), conv.unit, crate::units::rpm(MAX_ENGINE_SPEED_RAD_S)),
+                    format!("column `{header}`: engine speed {} {} is outside 0…{MAX_ENGINE_SPEED_RPM:.0} rpm", show(raw), conv.unit),
                 ));
             }
             Some(w)
@@ -1900,7 +1900,7 @@ mod tests {
 
     #[test]
     fn engine_speed_is_read_by_name_and_unit() {
-        let rad = std::f64::consts::PI / 30.0;
+        let rad = crate::units::rad_per_s(1.0);
         // OBD and CAN spellings, rpm written several ways, rad/s, a bare `RPM`.
         for (h, scale) in [
             ("Engine Speed [rpm]", rad),

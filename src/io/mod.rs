@@ -12,6 +12,20 @@ pub fn plural(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
+/// Cumulative trapezoidal integral of samples `p` at increasing `t` (a
+/// measured energy from its power, an engine's angle from its speed).
+pub fn cumulative(t: &[f64], p: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(t.len());
+    let mut acc = 0.0;
+    for k in 0..t.len() {
+        if k > 0 {
+            acc += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]);
+        }
+        out.push(acc);
+    }
+    out
+}
+
 /// Linear interpolation of samples `y` at increasing `t`, held at the ends
 /// (0 for no samples). Measured trips, tracks and the diagnosis share it.
 pub fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {

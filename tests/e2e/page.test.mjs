@@ -457,6 +457,9 @@ const verdictName = (page) => page.textContent('[data-testid=verdict] .verdict-n
 /** Every `magnitude ± uncertainty W…` shown in the candidates table, as numbers. */
 const wattMagnitudes = async (page) => [...(await page.textContent('[data-testid=candidates]')).matchAll(/(-?[\d,]+(?:\.\d+)?) ± [\d,.]+ W\b/g)].map((m) => number(m[1]));
 
+/** The watts of `accessory_power` in a verdict's "Fitted:" text. */
+const fittedWatts = (text) => number(text.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+
 async function diagnoseUpload(page, vehicle, file, calibration) {
   await page.selectOption('[data-testid=vehicle-select]', vehicle);
   await page.click('[data-testid=tab-diagnose]');
@@ -568,7 +571,7 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   assert.equal(await verdictName(page), 'accessory_power');
   const fitted = await page.textContent('[data-testid=verdict-fitted]');
   t.diagnostic(fitted);
-  const w = number(fitted.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  const w = fittedWatts(fitted);
   assert.ok(Math.abs(w - 2500) <= 0.05 * 2500, `${w} W behind the shaft (2500 W injected)`);
   const split = page.locator('[data-testid=shaft]');
   assert.equal(await split.locator('tr[data-side]').count(), 2);
@@ -611,7 +614,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   assert.equal(await verdictName(page), 'accessory_power');
   const fitted = await page.textContent('[data-testid=verdict-fitted]');
   t.diagnostic(fitted);
-  const w = number(fitted.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  const w = fittedWatts(fitted);
   // The CLI fits 2,821 W on these two files (2,855 W with the column cut off).
   assert.ok(Math.abs(w - 2500) <= 0.2 * 2500, `${w} W (2500 W injected)`);
   const usedNote = /the log's engine speed is used/;
@@ -629,7 +632,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   assert.equal(await errorText(fresh), '');
   assert.equal(await verdictName(fresh), 'accessory_power');
   assert.match(await fresh.textContent('.diag-notes'), usedNote);
-  const w2 = number((await fresh.textContent('[data-testid=verdict-fitted]')).match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
+  const w2 = fittedWatts(await fresh.textContent('[data-testid=verdict-fitted]'));
   assert.ok(Math.abs(w2 - w) <= 0.03 * w, `${w2} W from the link, ${w} W from the files`);
   await ctx.close();
 });
