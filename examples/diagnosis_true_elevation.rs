@@ -5,19 +5,36 @@
 //! other sensor noise kept).
 //!
 //! `cargo run --release --example diagnosis_true_elevation -- i3-2014 [true]`
+//!
+//! With `true`, `ELEV_MODE=quant` logs the true elevation in whole metres
+//! (quantisation alone) and `ELEV_MODE=drift` the true elevation plus a drift
+//! of the generator's size (σ 1.5 m, τ 300 s; each log its own), unquantised.
 use ecoroute::diagnosis::{calibrate, check, diagnose};
 use ecoroute::io::measured;
 use ecoroute::synth::{self, Injection, Noise, SynthCar};
 use ecoroute::vehicle::Vehicle;
 
 fn fix_elev(csv: &str, truth: &synth::Truth) -> String {
+    let mode = std::env::var("ELEV_MODE").unwrap_or_default();
+    // Each log its own drift: seeded from its own text (FNV-1a).
+    let mut state: u64 = csv.bytes().fold(0xcbf29ce484222325, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3));
+    let mut unif = move || { state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64 };
+    let mut normal = move || { let (a, b) = (unif(), unif()); (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos() };
+    let (tau, sigma) = (300.0_f64, 1.5_f64);
+    let mut drift = sigma * normal();
+    let mut t_prev = 0.0_f64;
     let mut out = String::new();
     for (i, line) in csv.lines().enumerate() {
         if i == 0 { out.push_str(line); out.push('\n'); continue; }
         let mut f: Vec<String> = line.split(',').map(|s| s.to_string()).collect();
         let t: f64 = f[0].parse().unwrap();
         let k = ((t * 10.0).round() as usize).min(truth.samples.len() - 1);
-        f[2] = format!("{:.3}", truth.samples[k].z_m);
+        let z = truth.samples[k].z_m;
+        let phi = (-(t - t_prev).max(0.0) / tau).exp();
+        t_prev = t;
+        drift = phi * drift + sigma * (1.0 - phi * phi).sqrt() * normal();
+        let z = match mode.as_str() { "quant" => z.round(), "drift" => z + drift, _ => z };
+        f[2] = format!("{:.3}", z);
         out.push_str(&f.join(","));
         out.push('\n');
     }

@@ -1,7 +1,9 @@
 //! Developer tool: the calibrated model's fuel against the synthetic car's,
 //! step by step, on a no-effect trip at noise 0, by driving situation:
 //! `cargo run --release --example transient_look -- ROUTE_INDEX SEED` (the
-//! check's routes: 0 UDDS, 1 HWFET, 2 Town 1, 3 Bypass 1, 4/5 hilly UDDS/HWFET;
+//! check's routes: 0 UDDS, 1 HWFET, 2 Town 1, 3 Bypass 1, 4/5 hilly UDDS/HWFET,
+//! 9 the calibration drive itself on the calibration's seed;
+//! `BLOCKS=1` also prints measured and model energy per 300 s block;
 //! `ROWS=1` also prints every step with both cars' gear and engine speed;
 //! `ENGINE_SPEED=1` gives the logs the engine speed, as an OBD logger has it).
 use ecoroute::diagnosis::{self, check, TripData};
@@ -17,12 +19,16 @@ fn main() {
     let v = Vehicle::from_spec(&spec).unwrap();
     // `ENGINE_SPEED=1`: the logs also have the engine speed, which the model's engine runs at.
     let car = SynthCar { log_engine_speed: std::env::var("ENGINE_SPEED").is_ok(), ..SynthCar::from_spec(&spec).unwrap() };
+    // `NOISE=1`: the test trip's sensors at the check's level (the calibration stays at 0).
     let noise = Noise { level: 0.0 };
+    let test_noise = Noise { level: std::env::var("NOISE").ok().and_then(|s| s.parse().ok()).unwrap_or(0.0) };
     let cal = synth::generate(&car, &check::calibration_target(), Injection::None, noise, 51_000);
     let (adj, c) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv).unwrap()).unwrap();
     eprintln!("calibration: {:?}", c.effects.iter().map(|p| (p.name.clone(), p.magnitude)).collect::<Vec<_>>());
-    let target = &check::targets(false)[route_i];
-    let st = synth::generate(&car, target, Injection::None, noise, seed);
+    // Route index 9: the calibration drive itself, on the calibration's own seed.
+    let cal_target = check::calibration_target();
+    let (target, seed) = if route_i == 9 { (&cal_target, 51_000) } else { (&check::targets(false)[route_i], seed) };
+    let st = synth::generate(&car, target, Injection::None, test_noise, seed);
     let truth = synth::simulate_truth(&car, target, Injection::None, seed).unwrap();
     let mt = measured::parse(&st.name, &st.csv).unwrap();
     let mut data = TripData::new(&mt, &adj.vehicle).unwrap();
@@ -48,6 +54,21 @@ fn main() {
         let (g, rpm) = truth.samples.get(k).map_or((0, 0.0), |x| (x.gear, x.engine_rpm));
         rows.push((t, vmid, s.accel_mps2, m / s.dt_s / 1000.0, ej / s.dt_s / 1000.0, s.gear, s.engine_speed_rpm, g, rpm));
         t = t1;
+    }
+    // Per 300 s block: measured and model energy, gap.
+    if std::env::var("BLOCKS").is_ok() {
+        let mut t = 0.0;
+        let mut blk = vec![(0.0, 0.0); 0];
+        for (s, ej) in tr.iter().zip(&e) {
+            let k = (t / 300.0) as usize;
+            if blk.len() <= k { blk.resize(k + 1, (0.0, 0.0)); }
+            blk[k].0 += data.measured_between(t, t + s.dt_s);
+            blk[k].1 += ej;
+            t += s.dt_s;
+        }
+        for (k, (m, s)) in blk.iter().enumerate() {
+            println!("block {:5}-{:5} s measured {:7.0} kJ model {:7.0} kJ gap {:+5.1} %", k * 300, (k + 1) * 300, m / 1e3, s / 1e3, 100.0 * (m - s) / m);
+        }
     }
     for (k, (m, s, r2, n)) in &cats {
         println!("{k:>10}: {n:5} steps measured {:8.0} kJ model {:8.0} kJ diff {:+7.0} kJ, rms per step {:.2} kJ", m / 1e3, s / 1e3, (m - s) / 1e3, (r2 / *n as f64).sqrt() / 1e3);

@@ -405,7 +405,8 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         if a.json {
             say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
         } else {
-            say!("{} on {}: {} values, {} folds", v.name, path, d.rows.len(), d.n_folds);
+            say!("table {}: {} values, {} folds", path, d.rows.len(), d.n_folds);
+            say!("  vehicle {}", v.name);
             say!("  {:<24} {:<20} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8}", "route", "quantity", "unit", "measured", "model", "gap %", "corrected", "gap %");
             for r in &d.rows {
                 say!("  {:<24} {:<20} {:>9} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route.chars().take(24).collect::<String>(), r.quantity, r.unit, r.measured, r.simulated, r.gap_pct, r.corrected, r.gap_after_pct);
@@ -422,7 +423,10 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
         return Ok(());
     }
-    say!("{} on {} ({:.1} km, {:.0} min), {}", v.name, d.trip, d.distance_m / 1000.0, d.duration_s / 60.0, d.channel.name());
+    // The trip's own name may itself say "X on Y" (a generated log does), so
+    // the vehicle is on a line of its own rather than joined to it by "on".
+    say!("trip {} ({:.1} km, {:.0} min), {}", d.trip, d.distance_m / 1000.0, d.duration_s / 60.0, d.channel.name());
+    say!("  vehicle {}", v.name);
     if let Some(c) = &d.calibration {
         // Stages apply in turn: an effect fitted again acts on top of its first fit.
         let list: Vec<String> = c.effects.iter().enumerate().map(|(i, p)| format!("{} {:.3} {}{}", p.name, p.magnitude, p.unit, if c.effects[..i].iter().any(|q| q.name == p.name) { " on top of the first" } else { "" })).collect();
