@@ -30,7 +30,29 @@ fn main() {
     let (target, seed) = if route_i == 9 { (&cal_target, 51_000) } else { (&check::targets(false)[route_i], seed) };
     let st = synth::generate(&car, target, Injection::None, test_noise, seed);
     let truth = synth::simulate_truth(&car, target, Injection::None, seed).unwrap();
-    let mt = measured::parse(&st.name, &st.csv).unwrap();
+    // `TRUE_ELEV=1` / `TRUE_SPEED=1`: that column of the noisy log replaced by
+    // the synthetic car's truth (which sensor's noise moves the gap).
+    let (te, ts) = (std::env::var("TRUE_ELEV").is_ok(), std::env::var("TRUE_SPEED").is_ok());
+    let csv: String = st
+        .csv
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            let mut f: Vec<String> = line.split(',').map(str::to_string).collect();
+            let Some(t) = f[0].parse::<f64>().ok().filter(|_| i > 0 && (te || ts)) else {
+                return format!("{line}\n");
+            };
+            let k = ((t * 10.0).round() as usize).min(truth.samples.len() - 1);
+            if ts {
+                f[1] = format!("{:.4}", truth.samples[k].v_mps / ecoroute::units::MPS_PER_MPH);
+            }
+            if te {
+                f[2] = format!("{:.3}", truth.samples[k].z_m);
+            }
+            format!("{}\n", f.join(","))
+        })
+        .collect();
+    let mt = measured::parse(&st.name, &csv).unwrap();
     let mut data = TripData::new(&mt, &adj.vehicle).unwrap();
     data.discrepancy = adj.discrepancy.clone();
     let (tr, e) = data.step_energies(&adj.vehicle, &adj.post);
