@@ -384,11 +384,44 @@ fn effects_a_steady_cruise_cannot_separate_are_reported_as_ties() {
     let named: Vec<&str> = std::iter::once(d.verdict.as_str()).chain(d.verdict_ties.iter().map(|s| s.as_str())).collect();
     assert!(named.contains(&"rolling_resistance") && named.contains(&"headwind"), "verdict {} with ties {:?} ({})", d.verdict, d.verdict_ties, d.verdict_reason);
     assert!(d.verdict_reason.contains("hard to tell apart"), "{}", d.verdict_reason);
+    assert!(d.verdict_hint.as_deref().is_some_and(|h| h.contains("driven the other way")), "{:?}", d.verdict_hint);
     // On UDDS (speeds from 0 to 25 m/s) the same tyres are told apart.
     let csv = with_power_noise(&model_trip_csv(&v, &cycle("udds"), &[(EffectKind::RollingResistance, 1.3)]), 3.0);
     let d = diagnose(&Adjusted::new(&v), &measured::parse("udds.csv", &csv).unwrap(), None).unwrap();
     assert_eq!(d.verdict, "rolling_resistance", "{}", d.verdict_reason);
     assert!(!d.verdict_ties.contains(&"headwind".to_string()), "UDDS ties {:?}", d.verdict_ties);
+    assert!(d.verdict_hint.is_none(), "{:?}", d.verdict_hint);
+}
+
+/// What the tie's hint promises: the same steady road driven back. Tyres
+/// carry over to the return leg, so whichever of the tied effects is chosen
+/// leaves little gap there; a headwind turns into a tailwind, and the
+/// effect carried over leaves a gap of the opposite sign, about as large
+/// as the first leg's.
+#[test]
+fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
+    let v = vehicle("i3-2014");
+    let (t, s): (Vec<f64>, Vec<f64>) = (0..=1240)
+        .map(|i| {
+            let ti = i as f64;
+            (ti, if ti <= 20.0 { ti } else if ti <= 1220.0 { 20.0 } else { (1240.0 - ti).max(0.0) })
+        })
+        .unzip();
+    let route = Route::from_cycle("steady cruise", &t, &s, None).unwrap();
+    let leg = |effect: (EffectKind, f64), name: &str| measured::parse(name, &with_power_noise(&model_trip_csv(&v, &route, &[effect]), 3.0)).unwrap();
+    let adj = Adjusted::new(&v);
+    let tyres = diagnose(&adj, &leg((EffectKind::RollingResistance, 1.3), "out.csv"), Some(&leg((EffectKind::RollingResistance, 1.3), "back.csv"))).unwrap();
+    let wind = diagnose(&adj, &leg((EffectKind::Headwind, 4.0), "out.csv"), Some(&leg((EffectKind::Headwind, -4.0), "back.csv"))).unwrap();
+    for d in [&tyres, &wind] {
+        assert!(d.gap_before_pct > 4.0, "{}: first leg's gap {:+.1} %", d.verdict, d.gap_before_pct);
+        assert!(d.verdict_hint.as_deref().is_some_and(|h| h.contains("driven the other way")), "{}: {:?} (ties {:?})", d.verdict, d.verdict_hint, d.verdict_ties);
+    }
+    let (vt, vw) = (tyres.validation.as_ref().unwrap(), wind.validation.as_ref().unwrap());
+    // Tyres: the return leg's gap is closed by what the first leg fitted.
+    assert!(vt.gap_before_pct > 4.0 && vt.gap_after_pct.abs() < 1.0, "tyres back: {:+.1} % -> {:+.1} %", vt.gap_before_pct, vt.gap_after_pct);
+    // Wind: the return leg needs less than the model, and the carried
+    // effect makes it worse, of the opposite sign to the first leg's gap.
+    assert!(vw.gap_before_pct < -2.0 && vw.gap_after_pct < -0.5 * wind.gap_before_pct, "wind back: {:+.1} % -> {:+.1} % (out {:+.1} %)", vw.gap_before_pct, vw.gap_after_pct, wind.gap_before_pct);
 }
 
 /// On the independent generator's trips (its own tyre law, its battery at

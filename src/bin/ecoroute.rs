@@ -456,6 +456,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         say!("   of the battery gap: road side {:+.0} kJ, powertrain side {:+.0} kJ", s.road_part_kj, s.powertrain_part_kj);
     }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
+    if let Some(h) = &d.verdict_hint {
+        say!("  to tell them apart: {h}");
+    }
     if !d.verdict_params.is_empty() {
         say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {:.3}±{:.3} {}", p.name, p.magnitude, p.uncertainty, p.unit)).collect::<Vec<_>>().join(", "));
     }

@@ -200,6 +200,9 @@ pub struct Diagnosis {
     /// verdict's model: this trip cannot tell them apart from it (e.g.
     /// rolling resistance and headwind at one steady speed).
     pub verdict_ties: Vec<String>,
+    /// What kind of trip would tell the verdict from its ties, where one
+    /// can (`tie_hint`).
+    pub verdict_hint: Option<String>,
     /// The noise band the gap was judged against, ±%.
     pub noise_band_pct: f64,
     #[serde(rename = "where")]
@@ -392,6 +395,21 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
         None => (None, "unexplained".to_string(), format!("the gap is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
     };
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
+}
+
+/// What would tell the chosen effect from its ties, when a trip of another
+/// kind can: a headwind against extra rolling resistance or aero drag on
+/// steady driving, each nearly a constant extra force there (and the
+/// elevation's drift, as slow as what separates them, hides the
+/// difference, docs/diagnosis.md). Wind turns with the direction of travel,
+/// tyres and drag do not.
+pub fn tie_hint(verdict: &str, ties: &[String]) -> Option<&'static str> {
+    let named: Vec<EffectKind> = std::iter::once(verdict).chain(ties.iter().map(String::as_str)).filter_map(EffectKind::from_name).collect();
+    let wind = named.contains(&EffectKind::Headwind);
+    let car = named.contains(&EffectKind::RollingResistance) || named.contains(&EffectKind::AeroDrag);
+    (wind && car).then_some(
+        "a log of the same road driven the other way, given as the trip to validate on (--validate), tells them apart: tyres and drag carry over to it, but a headwind becomes a tailwind there, and the effect carried over then leaves a gap of the opposite sign",
+    )
 }
 
 pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> {
@@ -811,6 +829,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     if let Some(n) = &adj.drift {
         notes.push(format!("fits are whitened for the calibration's drifting window error ({:.1} kJ, correlation time {:.0} s; e.g. the elevation's)", n.drift_j / 1000.0, n.tau_s));
     }
+    let verdict_hint = tie_hint(&verdict.0, &verdict.3).map(str::to_string);
     Ok(Diagnosis {
         trip: data.name.clone(),
         vehicle: adj.vehicle.id.clone(),
@@ -827,6 +846,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
         verdict_params,
         verdict_reason: verdict.2,
         verdict_ties: verdict.3,
+        verdict_hint,
         noise_band_pct: sel.band_pct,
         where_,
         effects: reports,

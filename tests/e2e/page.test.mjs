@@ -654,6 +654,10 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   for (const e of tied) assert.ok(reason.includes(e), `the tie ${e} is named in the reason`);
   // the injected tyres are either the verdict or marked as its tie
   assert.ok(verdict === 'rolling_resistance' || tied.includes('rolling_resistance'), `verdict ${verdict}, ties ${tied.join(', ')}`);
+  // a headwind among them: the verdict says which trip would tell them apart
+  const named = [verdict, ...tied];
+  const windAndCar = named.includes('headwind') && (named.includes('rolling_resistance') || named.includes('aero_drag'));
+  assert.equal(/driven the other way/.test(await page.textContent('[data-testid=verdict]')), windAndCar, `named ${named.join(', ')}`);
   await ctx.close();
 });
 
