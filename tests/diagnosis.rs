@@ -5,7 +5,7 @@
 //! golden value).
 
 use ecoroute::diagnosis::effects::EffectKind;
-use ecoroute::diagnosis::{diagnose, table, Adjusted};
+use ecoroute::diagnosis::{carry_reading, diagnose, table, Adjusted, Carry};
 use ecoroute::io::{measured, route_csv};
 use ecoroute::sim::{simulate, SimOptions};
 use ecoroute::{presets, Route, Vehicle};
@@ -422,6 +422,28 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     // Wind: the return leg needs less than the model, and the carried
     // effect makes it worse, of the opposite sign to the first leg's gap.
     assert!(vw.gap_before_pct < -2.0 && vw.gap_after_pct < -0.5 * wind.gap_before_pct, "wind back: {:+.1} % -> {:+.1} % (out {:+.1} %)", vw.gap_before_pct, vw.gap_after_pct, wind.gap_before_pct);
+    // And the report reads it so.
+    assert_eq!(vt.carry, Some(Carry::CarriesOver), "{}", vt.carry_text);
+    assert_eq!(vw.carry, Some(Carry::DoesNotCarryOver), "{}", vw.carry_text);
+    assert!(vw.carry_text.contains("wind that turned"), "{}", vw.carry_text);
+}
+
+#[test]
+fn a_validation_is_read_against_the_second_trips_noise_band() {
+    let r = |v: &str, b: f64, a: f64| carry_reading(v, &[], b, a, 3.0).0;
+    assert_eq!(r("mass", 8.0, 1.0), Some(Carry::CarriesOver));
+    assert_eq!(r("mass", 8.0, -2.9), Some(Carry::CarriesOver));
+    assert_eq!(r("mass", 8.0, 4.0), Some(Carry::InPart));
+    assert_eq!(r("mass", 8.0, -9.0), Some(Carry::DoesNotCarryOver));
+    // Made worse from inside the band: not carried over either.
+    assert_eq!(r("accessory_power", 1.0, 6.0), Some(Carry::DoesNotCarryOver));
+    // Nothing fitted: nothing to carry.
+    assert_eq!(r("none", 5.0, 5.0), None);
+    assert_eq!(r("unexplained", 5.0, 5.0), None);
+    assert!(carry_reading("none", &[], 5.0, 5.0, 3.0).1.contains("no effect was fitted"));
+    // A wind among the first trip's ties is named as a reason.
+    assert!(carry_reading("rolling_resistance", &["headwind".to_string()], 8.0, -9.0, 3.0).1.contains("wind that turned"));
+    assert!(!carry_reading("rolling_resistance", &[], 8.0, -9.0, 3.0).1.contains("wind"));
 }
 
 /// On the independent generator's trips (its own tyre law, its battery at

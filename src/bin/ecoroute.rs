@@ -465,6 +465,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", d.gap_before_pct, d.gap_after_pct);
     if let Some(val) = &d.validation {
         say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, val.gap_before_pct, val.gap_after_pct);
+        say!("     {}", val.carry_text);
         for s in &val.by_regime {
             say!("     {:<24} {:>7.0} s  gap {:>+8.1} -> {:>+8.1} kJ", s.regime, s.time_s, s.residual_kj, s.residual_after_kj);
         }

@@ -147,6 +147,48 @@ pub struct Validation {
     /// The second trip's gap by driving regime, before and with the effect
     /// fitted on the first trip (all of this trip is held out).
     pub by_regime: Vec<Share>,
+    /// What the second trip says of the effect (None when none was fitted).
+    pub carry: Option<Carry>,
+    /// The same in words, for reports.
+    pub carry_text: String,
+}
+
+/// Whether an effect fitted on one trip holds on a second trip of the car.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Carry {
+    /// The second trip's gap ends within its noise band.
+    CarriesOver,
+    /// Smaller, but still outside the band.
+    InPart,
+    /// Larger than without it: not a constant of the car on both trips.
+    DoesNotCarryOver,
+}
+
+/// Reads a validation: gaps before and after carrying the effect over, %,
+/// and the second trip's noise band, ±%. `verdict` and its `ties` are the
+/// first trip's.
+pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64) -> (Option<Carry>, String) {
+    if EffectKind::from_name(verdict).is_none() {
+        return (None, format!("no effect was fitted on the first trip; the second trip's gap is {before_pct:+.1} % (noise band ±{band_pct:.1} %)"));
+    }
+    if after_pct.abs() <= band_pct {
+        (Some(Carry::CarriesOver), format!("the effect carries over: the second trip's gap goes from {before_pct:+.1} % to {after_pct:+.1} %, within its noise band ±{band_pct:.1} %"))
+    } else if after_pct.abs() < before_pct.abs() {
+        (Some(Carry::InPart), format!("the effect carries over in part: the second trip's gap goes from {before_pct:+.1} % to {after_pct:+.1} %, still outside its noise band ±{band_pct:.1} %"))
+    } else {
+        // Why it can fail, by effect: what differs between two trips of one
+        // car (a wind, when the first trip could not tell one from the verdict).
+        let wind = std::iter::once(verdict).chain(ties.iter().map(String::as_str)).any(|n| n == EffectKind::Headwind.name());
+        let why = match EffectKind::from_name(verdict) {
+            _ if wind => "a wind that turned (a headwind on one way is a tailwind on the way back), another road surface, or the wrong one of the effects the first trip could not tell apart",
+            Some(EffectKind::RollingResistance | EffectKind::AeroDrag) => "another road surface or tyre pressure, a roof load taken off, or another effect taken for this one",
+            Some(EffectKind::AccessoryPower) => "the heater or A/C set differently, or another effect taken for a load",
+            Some(EffectKind::Mass) => "a load taken off, or another effect taken for mass",
+            _ => "what caused the first trip's gap is not on the second",
+        };
+        (Some(Carry::DoesNotCarryOver), format!("the effect does not carry over: it takes the second trip's gap from {before_pct:+.1} % to {after_pct:+.1} % (noise band ±{band_pct:.1} %); {why}"))
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -815,7 +857,9 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let s_before: f64 = d2.windows_from_steps(&trace2, &v0).iter().sum();
             let s_after: f64 = d2.windows_from_steps(&trace2, &v1).iter().sum();
             let by_regime = shares(&d2, &trace2, &v0, &v1, &v1).into_iter().filter(|s| s.group == "regime").collect();
-            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct: gap_pct(m2, s_before), gap_after_pct: gap_pct(m2, s_after), by_regime })
+            let (gap_before_pct, gap_after_pct) = (gap_pct(m2, s_before), gap_pct(m2, s_after));
+            let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()));
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, carry, carry_text })
         }
         None => None,
     };

@@ -771,6 +771,10 @@ test('calibration and validation trips: shown, carried by the link, re-run when 
   assert.match(await page.textContent('[data-testid=calibration]'), /Calibrated first on/);
   assert.match(await page.textContent('[data-testid=validation]'), /Validated on/);
   assert.match(await page.textContent('[data-testid=validation]'), /By regime \(kJ\): .*cruise -?[\d,]+ → -?[\d,]+/);
+  // what the second trip says of the effect, read against its noise band
+  const carry = await page.textContent('[data-testid=validation-carry]');
+  t.diagnostic(`validation: ${carry}`);
+  assert.match(carry, /noise band ±[\d.]+ %/);
   const url = await shareUrl(page);
   t.diagnostic(`link with the measured, calibration and validation trips: ${url.length} characters`);
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /calibration trip and the validation trip/);
@@ -779,6 +783,7 @@ test('calibration and validation trips: shown, carried by the link, re-run when 
   await diagDone(fresh);
   assert.ok(await fresh.locator('[data-testid=calibration]').count());
   assert.ok(await fresh.locator('[data-testid=validation]').count());
+  assert.equal(await fresh.textContent('[data-testid=validation-carry]'), carry);
   assert.equal(await errorText(fresh), '');
   await ctx2.close();
   // another vehicle: the diagnosis re-runs for it
