@@ -426,11 +426,20 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     assert_eq!(vt.carry, Some(Carry::CarriesOver), "{}", vt.carry_text);
     assert_eq!(vw.carry, Some(Carry::DoesNotCarryOver), "{}", vw.carry_text);
     assert!(vw.carry_text.contains("wind that turned"), "{}", vw.carry_text);
+    // The headwind turned round on the way back: it closes the wind's
+    // return leg, and not the tyres' (both first legs tie a headwind).
+    let (w, g) = vw.turned_wind.expect("a headwind among the wind leg's verdict and ties");
+    assert!((w - 4.0).abs() < 0.5 && g.abs() < 1.0, "wind: {w:+.2} m/s turned: {g:+.1} %");
+    assert!(vw.carry_text.contains("a wind that turned explains"), "{}", vw.carry_text);
+    let (_, g) = vt.turned_wind.expect("a headwind among the tyres leg's verdict and ties");
+    // (a tailwind lowers the model on a leg that needs more than it: the gap grows)
+    assert!(g > vt.gap_before_pct + 2.0, "tyres with the headwind turned: {g:+.1} % (plain {:+.1} %)", vt.gap_before_pct);
+    assert!(vt.carry_text.contains("does not explain"), "{}", vt.carry_text);
 }
 
 #[test]
 fn a_validation_is_read_against_the_second_trips_noise_band() {
-    let r = |v: &str, b: f64, a: f64| carry_reading(v, &[], b, a, 3.0).0;
+    let r = |v: &str, b: f64, a: f64| carry_reading(v, &[], b, a, 3.0, None).0;
     assert_eq!(r("mass", 8.0, 1.0), Some(Carry::CarriesOver));
     assert_eq!(r("mass", 8.0, -2.9), Some(Carry::CarriesOver));
     assert_eq!(r("mass", 8.0, 4.0), Some(Carry::InPart));
@@ -440,10 +449,15 @@ fn a_validation_is_read_against_the_second_trips_noise_band() {
     // Nothing fitted: nothing to carry.
     assert_eq!(r("none", 5.0, 5.0), None);
     assert_eq!(r("unexplained", 5.0, 5.0), None);
-    assert!(carry_reading("none", &[], 5.0, 5.0, 3.0).1.contains("no effect was fitted"));
+    assert!(carry_reading("none", &[], 5.0, 5.0, 3.0, None).1.contains("no effect was fitted"));
+    // The turned wind read against the band and the plain gap.
+    let turned = |g: f64| carry_reading("headwind", &[], -9.0, -20.0, 3.0, Some((4.0, g))).1;
+    assert!(turned(0.5).contains("explains the second trip"), "{}", turned(0.5));
+    assert!(turned(-4.0).contains("explains part of it"), "{}", turned(-4.0));
+    assert!(turned(6.0).contains("does not explain it"), "{}", turned(6.0));
     // A wind among the first trip's ties is named as a reason.
-    assert!(carry_reading("rolling_resistance", &["headwind".to_string()], 8.0, -9.0, 3.0).1.contains("wind that turned"));
-    assert!(!carry_reading("rolling_resistance", &[], 8.0, -9.0, 3.0).1.contains("wind"));
+    assert!(carry_reading("rolling_resistance", &["headwind".to_string()], 8.0, -9.0, 3.0, None).1.contains("wind that turned"));
+    assert!(!carry_reading("rolling_resistance", &[], 8.0, -9.0, 3.0, None).1.contains("wind"));
 }
 
 /// On the independent generator's trips (its own tyre law, its battery at

@@ -147,6 +147,10 @@ pub struct Validation {
     /// The second trip's gap by driving regime, before and with the effect
     /// fitted on the first trip (all of this trip is held out).
     pub by_regime: Vec<Share>,
+    /// When a headwind was the verdict or one of its ties: that headwind,
+    /// m/s, and the second trip's gap with it turned round (a tailwind of
+    /// the same speed, as on the same road driven the other way), %.
+    pub turned_wind: Option<(f64, f64)>,
     /// What the second trip says of the effect (None when none was fitted).
     pub carry: Option<Carry>,
     /// The same in words, for reports.
@@ -168,10 +172,25 @@ pub enum Carry {
 /// Reads a validation: gaps before and after carrying the effect over, %,
 /// and the second trip's noise band, ±%. `verdict` and its `ties` are the
 /// first trip's.
-pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64) -> (Option<Carry>, String) {
+pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64, turned_wind: Option<(f64, f64)>) -> (Option<Carry>, String) {
     if EffectKind::from_name(verdict).is_none() {
         return (None, format!("no effect was fitted on the first trip; the second trip's gap is {before_pct:+.1} % (noise band ±{band_pct:.1} %)"));
     }
+    let (carry, mut text) = carry_reading_plain(verdict, ties, before_pct, after_pct, band_pct);
+    if let Some((w, g)) = turned_wind {
+        let verdict = if g.abs() <= band_pct {
+            "within the band: a wind that turned explains the second trip"
+        } else if g.abs() < 0.5 * before_pct.abs() {
+            "outside the band but less than half the gap: a wind that turned explains part of it"
+        } else {
+            "outside the band: a wind that turned does not explain it"
+        };
+        text.push_str(&format!("; with the first trip's headwind ({w:+.1} m/s) turned round on the second, its gap is {g:+.1} %, {verdict}"));
+    }
+    (carry, text)
+}
+
+fn carry_reading_plain(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64) -> (Option<Carry>, String) {
     if after_pct.abs() <= band_pct {
         (Some(Carry::CarriesOver), format!("the effect carries over: the second trip's gap goes from {before_pct:+.1} % to {after_pct:+.1} %, within its noise band ±{band_pct:.1} %"))
     } else if after_pct.abs() < before_pct.abs() {
@@ -858,8 +877,17 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let s_after: f64 = d2.windows_from_steps(&trace2, &v1).iter().sum();
             let by_regime = shares(&d2, &trace2, &v0, &v1, &v1).into_iter().filter(|s| s.group == "regime").collect();
             let (gap_before_pct, gap_after_pct) = (gap_pct(m2, s_before), gap_pct(m2, s_after));
-            let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()));
-            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, carry, carry_text })
+            // A headwind the first trip could not tell from the verdict: the
+            // second trip as the way back, with that wind from behind.
+            let wind_named = std::iter::once(verdict.0.as_str()).chain(verdict.3.iter().map(String::as_str)).any(|n| n == EffectKind::Headwind.name());
+            let turned_wind = sel.ranked.iter().find(|c| wind_named && c.params.len() == 1 && c.params[0].effect == EffectKind::Headwind && !c.any_at_bound()).map(|c| {
+                let w = c.params[0].value;
+                let a = adj.with(&[(EffectKind::Headwind, -w)]);
+                let e = d2.step_energies(&a.vehicle, &a.post).1;
+                (w, gap_pct(m2, d2.windows_from_steps(&trace2, &e).iter().sum()))
+            });
+            let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()), turned_wind);
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, carry, carry_text })
         }
         None => None,
     };

@@ -658,6 +658,15 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   const named = [verdict, ...tied];
   const windAndCar = named.includes('headwind') && (named.includes('rolling_resistance') || named.includes('aero_drag'));
   assert.equal(/driven the other way/.test(await page.textContent('[data-testid=verdict]')), windAndCar, `named ${named.join(', ')}`);
+  // the same log as the trip to validate on: the tyres carry over, and with
+  // a headwind named the way back is also tried with it turned round
+  await page.setInputFiles('[data-testid=validate-upload]', STEADY_TYRES);
+  await page.waitForSelector('[data-testid=validation-carry]');
+  await diagDone(page);
+  const carry = await page.textContent('[data-testid=validation-carry]');
+  t.diagnostic(`validation: ${carry}`);
+  assert.match(carry, /^The effect carries over/);
+  assert.equal(/turned round on the second/.test(carry), named.includes('headwind'), carry);
   await ctx.close();
 });
 
