@@ -5,7 +5,7 @@
 //! golden value).
 
 use ecoroute::diagnosis::effects::EffectKind;
-use ecoroute::diagnosis::{carry_reading, diagnose, table, Adjusted, Carry};
+use ecoroute::diagnosis::{carry_reading, diagnose, table, Adjusted, Carry, TurnedWind};
 use ecoroute::io::{measured, route_csv};
 use ecoroute::sim::{simulate, SimOptions};
 use ecoroute::{presets, Route, Vehicle};
@@ -428,10 +428,10 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     assert!(vw.carry_text.contains("wind that turned"), "{}", vw.carry_text);
     // The headwind turned round on the way back: it closes the wind's
     // return leg, and not the tyres' (both first legs tie a headwind).
-    let (w, g) = vw.turned_wind.expect("a headwind among the wind leg's verdict and ties");
+    let TurnedWind { headwind_mps: w, gap_after_pct: g } = vw.turned_wind.expect("a headwind among the wind leg's verdict and ties");
     assert!((w - 4.0).abs() < 0.5 && g.abs() < 1.0, "wind: {w:+.2} m/s turned: {g:+.1} %");
     assert!(vw.carry_text.contains("a wind that turned explains"), "{}", vw.carry_text);
-    let (_, g) = vt.turned_wind.expect("a headwind among the tyres leg's verdict and ties");
+    let g = vt.turned_wind.expect("a headwind among the tyres leg's verdict and ties").gap_after_pct;
     // (a tailwind lowers the model on a leg that needs more than it: the gap grows)
     assert!(g > vt.gap_before_pct + 2.0, "tyres with the headwind turned: {g:+.1} % (plain {:+.1} %)", vt.gap_before_pct);
     assert!(vt.carry_text.contains("does not explain"), "{}", vt.carry_text);
@@ -451,7 +451,7 @@ fn a_validation_is_read_against_the_second_trips_noise_band() {
     assert_eq!(r("unexplained", 5.0, 5.0), None);
     assert!(carry_reading("none", &[], 5.0, 5.0, 3.0, None).1.contains("no effect was fitted"));
     // The turned wind read against the band and the plain gap.
-    let turned = |g: f64| carry_reading("headwind", &[], -9.0, -20.0, 3.0, Some((4.0, g))).1;
+    let turned = |g: f64| carry_reading("headwind", &[], -9.0, -20.0, 3.0, Some(TurnedWind { headwind_mps: 4.0, gap_after_pct: g })).1;
     assert!(turned(0.5).contains("explains the second trip"), "{}", turned(0.5));
     assert!(turned(-4.0).contains("explains part of it"), "{}", turned(-4.0));
     assert!(turned(6.0).contains("does not explain it"), "{}", turned(6.0));

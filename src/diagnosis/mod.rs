@@ -147,14 +147,23 @@ pub struct Validation {
     /// The second trip's gap by driving regime, before and with the effect
     /// fitted on the first trip (all of this trip is held out).
     pub by_regime: Vec<Share>,
-    /// When a headwind was the verdict or one of its ties: that headwind,
-    /// m/s, and the second trip's gap with it turned round (a tailwind of
-    /// the same speed, as on the same road driven the other way), %.
-    pub turned_wind: Option<(f64, f64)>,
+    /// When a headwind was the verdict or one of its ties: the second trip
+    /// run as the way back, with that headwind from behind.
+    pub turned_wind: Option<TurnedWind>,
     /// What the second trip says of the effect (None when none was fitted).
     pub carry: Option<Carry>,
     /// The same in words, for reports.
     pub carry_text: String,
+}
+
+/// The second trip as the way back of the first: the first trip's headwind
+/// turned round (a tailwind of the same speed).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TurnedWind {
+    /// The headwind fitted on the first trip, m/s.
+    pub headwind_mps: f64,
+    /// The second trip's gap with it turned round, %.
+    pub gap_after_pct: f64,
 }
 
 /// Whether an effect fitted on one trip holds on a second trip of the car.
@@ -172,12 +181,12 @@ pub enum Carry {
 /// Reads a validation: gaps before and after carrying the effect over, %,
 /// and the second trip's noise band, ±%. `verdict` and its `ties` are the
 /// first trip's.
-pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64, turned_wind: Option<(f64, f64)>) -> (Option<Carry>, String) {
+pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64, turned_wind: Option<TurnedWind>) -> (Option<Carry>, String) {
     if EffectKind::from_name(verdict).is_none() {
         return (None, format!("no effect was fitted on the first trip; the second trip's gap is {before_pct:+.1} % (noise band ±{band_pct:.1} %)"));
     }
     let (carry, mut text) = carry_reading_plain(verdict, ties, before_pct, after_pct, band_pct);
-    if let Some((w, g)) = turned_wind {
+    if let Some(TurnedWind { headwind_mps: w, gap_after_pct: g }) = turned_wind {
         let verdict = if g.abs() <= band_pct {
             "within the band: a wind that turned explains the second trip"
         } else if g.abs() < 0.5 * before_pct.abs() {
@@ -884,7 +893,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
                 let w = c.params[0].value;
                 let a = adj.with(&[(EffectKind::Headwind, -w)]);
                 let e = d2.step_energies(&a.vehicle, &a.post).1;
-                (w, gap_pct(m2, d2.windows_from_steps(&trace2, &e).iter().sum()))
+                TurnedWind { headwind_mps: w, gap_after_pct: gap_pct(m2, d2.windows_from_steps(&trace2, &e).iter().sum()) }
             });
             let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()), turned_wind);
             Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, carry, carry_text })
