@@ -207,7 +207,7 @@ fn carry_reading_plain(verdict: &str, ties: &[String], before_pct: f64, after_pc
     } else {
         // Why it can fail, by effect: what differs between two trips of one
         // car (a wind, when the first trip could not tell one from the verdict).
-        let wind = std::iter::once(verdict).chain(ties.iter().map(String::as_str)).any(|n| n == EffectKind::Headwind.name());
+        let wind = named_effects(verdict, ties).contains(&EffectKind::Headwind);
         let why = match EffectKind::from_name(verdict) {
             _ if wind => "a wind that turned (a headwind on one way is a tailwind on the way back), another road surface, or the wrong one of the effects the first trip could not tell apart",
             Some(EffectKind::RollingResistance | EffectKind::AeroDrag) => "another road surface or tyre pressure, a roof load taken off, or another effect taken for this one",
@@ -467,6 +467,11 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
 }
 
+/// The verdict and its ties as effects (`none` and `unexplained` are none).
+fn named_effects(verdict: &str, ties: &[String]) -> Vec<EffectKind> {
+    std::iter::once(verdict).chain(ties.iter().map(String::as_str)).filter_map(EffectKind::from_name).collect()
+}
+
 /// What would tell the chosen effect from its ties, when a trip of another
 /// kind can: a headwind against extra rolling resistance or aero drag on
 /// steady driving, each nearly a constant extra force there (and the
@@ -474,7 +479,7 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
 /// difference, docs/diagnosis.md). Wind turns with the direction of travel,
 /// tyres and drag do not.
 pub fn tie_hint(verdict: &str, ties: &[String]) -> Option<&'static str> {
-    let named: Vec<EffectKind> = std::iter::once(verdict).chain(ties.iter().map(String::as_str)).filter_map(EffectKind::from_name).collect();
+    let named = named_effects(verdict, ties);
     let wind = named.contains(&EffectKind::Headwind);
     let car = named.contains(&EffectKind::RollingResistance) || named.contains(&EffectKind::AeroDrag);
     (wind && car).then_some(
@@ -888,8 +893,9 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
             let (gap_before_pct, gap_after_pct) = (gap_pct(m2, s_before), gap_pct(m2, s_after));
             // A headwind the first trip could not tell from the verdict: the
             // second trip as the way back, with that wind from behind.
-            let wind_named = std::iter::once(verdict.0.as_str()).chain(verdict.3.iter().map(String::as_str)).any(|n| n == EffectKind::Headwind.name());
-            let turned_wind = sel.ranked.iter().find(|c| wind_named && c.params.len() == 1 && c.params[0].effect == EffectKind::Headwind && !c.any_at_bound()).map(|c| {
+            let wind_named = named_effects(&verdict.0, &verdict.3).contains(&EffectKind::Headwind);
+            let headwind = sel.ranked.iter().filter(|_| wind_named).find(|c| c.params.len() == 1 && c.params[0].effect == EffectKind::Headwind && !c.any_at_bound());
+            let turned_wind = headwind.map(|c| {
                 let w = c.params[0].value;
                 let a = adj.with(&[(EffectKind::Headwind, -w)]);
                 let e = d2.step_energies(&a.vehicle, &a.post).1;

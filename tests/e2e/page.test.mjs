@@ -665,6 +665,8 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   await diagDone(page);
   const carry = await page.textContent('[data-testid=validation-carry]');
   t.diagnostic(`validation: ${carry}`);
+  await page.locator('[data-testid=validation-carry]').scrollIntoViewIfNeeded();
+  await shot(page, '16b-diagnosis-tie-validated');
   assert.match(carry, /^The effect carries over/);
   assert.equal(/turned round on the second/.test(carry), named.includes('headwind'), carry);
   await ctx.close();
