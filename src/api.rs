@@ -303,6 +303,10 @@ pub struct DiagnoseRequest {
     pub calibrate_file: Option<String>,
     #[serde(default)]
     pub validate_file: Option<String>,
+    /// The validation trip is the same road driven the other way: the two
+    /// are also fitted together (`diagnosis::out_and_back`).
+    #[serde(default)]
+    pub validate_way_back: bool,
     /// Route files a component measurement may name (the page passes its
     /// bundled cycles), matched by file name without directory and `.csv`.
     #[serde(default)]
@@ -495,7 +499,7 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
         Some(b) => Some(m::parse_bytes(req.validate_file.as_deref().unwrap_or("validation trip"), b)?),
         None => None,
     };
-    let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
+    let mut d = diagnosis::diagnose_with(&adj, &trip, other.as_ref(), req.validate_way_back)?;
     d.calibration = calibration;
     let compact = CompactTrip::from_trip(&trip, &v)?;
     Ok(DiagnoseResponse::Trip { diagnosis: Box::new(d), compact })

@@ -5,7 +5,7 @@
 //! golden value).
 
 use ecoroute::diagnosis::effects::EffectKind;
-use ecoroute::diagnosis::{carry_reading, diagnose, table, Adjusted, Carry, TurnedWind};
+use ecoroute::diagnosis::{carry_reading, diagnose, diagnose_with, table, Adjusted, Carry, TurnedWind};
 use ecoroute::io::{measured, route_csv};
 use ecoroute::sim::{simulate, SimOptions};
 use ecoroute::{presets, Route, Vehicle};
@@ -410,8 +410,11 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     let route = Route::from_cycle("steady cruise", &t, &s, None).unwrap();
     let leg = |effect: (EffectKind, f64), name: &str| measured::parse(name, &with_power_noise(&model_trip_csv(&v, &route, &[effect]), 3.0)).unwrap();
     let adj = Adjusted::new(&v);
-    let tyres = diagnose(&adj, &leg((EffectKind::RollingResistance, 1.3), "out.csv"), Some(&leg((EffectKind::RollingResistance, 1.3), "back.csv"))).unwrap();
-    let wind = diagnose(&adj, &leg((EffectKind::Headwind, 4.0), "out.csv"), Some(&leg((EffectKind::Headwind, -4.0), "back.csv"))).unwrap();
+    let tyres = diagnose_with(&adj, &leg((EffectKind::RollingResistance, 1.3), "out.csv"), Some(&leg((EffectKind::RollingResistance, 1.3), "back.csv")), true).unwrap();
+    let wind = diagnose_with(&adj, &leg((EffectKind::Headwind, 4.0), "out.csv"), Some(&leg((EffectKind::Headwind, -4.0), "back.csv")), true).unwrap();
+    // Without saying it is the way back, the two are not fitted together.
+    let plain = diagnose(&adj, &leg((EffectKind::Headwind, 4.0), "out.csv"), Some(&leg((EffectKind::Headwind, -4.0), "back.csv"))).unwrap();
+    assert!(plain.validation.as_ref().unwrap().out_and_back.is_none());
     for d in [&tyres, &wind] {
         assert!(d.gap_before_pct > 4.0, "{}: first leg's gap {:+.1} %", d.verdict, d.gap_before_pct);
         assert!(d.verdict_hint.as_deref().is_some_and(|h| h.contains("driven the other way")), "{}: {:?} (ties {:?})", d.verdict, d.verdict_hint, d.verdict_ties);
@@ -435,6 +438,25 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     // (a tailwind lowers the model on a leg that needs more than it: the gap grows)
     assert!(g > vt.gap_before_pct + 2.0, "tyres with the headwind turned: {g:+.1} % (plain {:+.1} %)", vt.gap_before_pct);
     assert!(vt.carry_text.contains("does not explain"), "{}", vt.carry_text);
+    // Fitted together as one road out and back, the wind parts from the
+    // tyres: one wind turning round names itself, with its size, and no
+    // road-load factor ties it; the tyres' pair no longer ties a headwind
+    // (on a steady flat cruise tyres stay tied with the motor's and the
+    // driveline's losses, each a constant extra power here: that is not
+    // what the way back tells apart).
+    let (jt, jw) = (vt.out_and_back.as_ref().expect("tyres pair fitted together"), vw.out_and_back.as_ref().expect("wind pair fitted together"));
+    eprintln!("tyres: {}\nwind: {}", jt.text, jw.text);
+    assert_eq!(jw.verdict, "headwind", "{}", jw.text);
+    assert_eq!(jw.params.len(), 1, "{}", jw.text);
+    assert!((jw.params[0].magnitude - 4.0).abs() < 0.3, "{}", jw.text);
+    assert!(!jw.ties.iter().any(|t| t == "rolling_resistance" || t == "aero_drag"), "{}", jw.text);
+    let named = |j: &ecoroute::diagnosis::out_and_back::OutAndBack| std::iter::once(j.verdict.clone()).chain(j.ties.iter().cloned()).collect::<Vec<_>>();
+    assert!(named(jt).contains(&"rolling_resistance".to_string()) && !named(jt).contains(&"headwind".to_string()), "{}", jt.text);
+    for j in [jt, jw] {
+        assert!(j.out_gap_before_pct > 4.0 && j.back_gap_before_pct.abs() > 4.0 && j.out_gap_after_pct.abs() < 1.0 && j.back_gap_after_pct.abs() < 1.0, "{}", j.text);
+        assert!(j.text.contains("out and back"), "{}", j.text);
+    }
+    assert!(jw.text.contains("against the first trip, behind the second"), "{}", jw.text);
 }
 
 #[test]

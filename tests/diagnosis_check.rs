@@ -30,17 +30,63 @@ fn withheld_effect_check_quick_set() {
     }
 }
 
-/// Known miss (docs/diagnosis.md): 61.7 % on the full set (70 % on this
-/// quick subset); the i3 is at 86 %, its tyres and headwind traded with each
-/// other on steady routes under the elevation noise; the Camry at 38 %
-/// (42 % even with perfect sensors) because the thesis' engine model follows
-/// the synthetic engine's fuel too loosely for effects of a few per cent of
-/// the fuel to show.
+/// Known miss (docs/diagnosis.md): 65.0 % on the full set; the i3 is at
+/// 84 %, its tyres and headwind traded with each other on steady routes
+/// under the elevation's drift; the Camry at 46 %, because the thesis'
+/// engine model follows the synthetic engine's fuel too loosely for effects
+/// of a few per cent of the fuel to show.
 #[test]
 #[ignore]
 fn withheld_effect_identification_meets_the_90_pct_target() {
     let r = quick();
     assert!(r.identification_pct >= 90.0, "identified {:.1} % (target ≥ 90 %)\n{}", r.identification_pct, r.confusion_markdown());
+}
+
+/// The standard check's i3 HWFET trips with a headwind or tyres (its own
+/// seeds, calibration drive included), each with the same road driven back
+/// (its own seed, the wind turned round): alone, a steady highway trip
+/// takes one for the other (3 of the 6 are named right, docs/diagnosis.md);
+/// fitted together with the way back, all 6 are, the sizes close to the
+/// truth.
+#[test]
+fn the_way_back_tells_the_generators_headwind_from_its_tyres() {
+    use ecoroute::synth::{self, Injection, Noise, SynthCar};
+    let spec = presets::preset("i3-2014").unwrap();
+    let (v, car) = (Vehicle::from_spec(&spec).unwrap(), SynthCar::from_spec(&spec).unwrap());
+    let noise = Noise { level: 1.0 };
+    let parse = |t: &synth::SynthTrip| measured::parse(&t.name, &t.csv).unwrap();
+    let (adj, _) = diagnosis::calibrate(&v, &parse(&synth::generate(&car, &check::calibration_target(), Injection::None, noise, 1000))).unwrap();
+    let hwfet = check::targets(false).into_iter().nth(1).unwrap();
+    assert!(hwfet.name.contains("HWFET"), "{}", hwfet.name);
+    let injections = check::injections(true, false);
+    let (mut alone, mut together, mut n) = (0, 0, 0);
+    for (k, inj) in injections.iter().enumerate() {
+        let (truth, back) = match *inj {
+            Injection::Headwind { mps } => (mps, Injection::Headwind { mps: -mps }),
+            Injection::RollingResistance { factor } => (factor, *inj),
+            _ => continue,
+        };
+        // The check's seeds: its second route, after the first's trips.
+        let seed = 1 + injections.len() as u64 + k as u64 + 1;
+        let out = parse(&synth::generate(&car, &hwfet, *inj, noise, seed));
+        let way_back = parse(&synth::generate(&car, &hwfet.reversed(), back, noise, seed + 500_000));
+        let d = diagnosis::diagnose_with(&adj, &out, Some(&way_back), true).unwrap();
+        let pair = d.validation.as_ref().and_then(|v| v.out_and_back.as_ref()).expect("fitted together");
+        println!("{} {truth}: alone {}, together {}", inj.name(), d.verdict, pair.text);
+        n += 1;
+        alone += usize::from(d.verdict == inj.name());
+        if pair.verdict == inj.name() {
+            together += 1;
+            let fitted = pair.params.iter().find(|p| p.name == inj.name()).unwrap().magnitude;
+            let err = match inj {
+                Injection::Headwind { .. } => (fitted - truth).abs() / truth,
+                _ => (fitted - truth).abs() / (truth - 1.0),
+            };
+            assert!(err < 0.25, "{}: fitted {fitted:.3} for {truth} ({:.0} % of the effect off)", inj.name(), 100.0 * err);
+        }
+    }
+    assert_eq!(n, 6);
+    assert!(together == 6 && alone < together, "named right: alone {alone} of 6, together {together} of 6");
 }
 
 fn tum(trip: &str) -> Option<measured::MeasuredTrip> {

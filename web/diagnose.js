@@ -485,6 +485,8 @@ export class DiagnosisView {
         `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`,
         (v.by_regime || []).length ? ` By regime (kJ): ${v.by_regime.map((r) => `${r.regime} ${fix(r.residual_kj, 0)} → ${fix(r.residual_after_kj, 0)}`).join(', ')}.` : ''));
       if (v.carry_text) lines.push(el('p', { class: `diag-extra carry ${v.carry || ''}`, dataset: { testid: 'validation-carry' } }, `${v.carry_text[0].toUpperCase()}${v.carry_text.slice(1)}.`));
+      // Both trips fitted together as one road out and back (the core's sentence).
+      if (v.out_and_back) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back' } }, el('strong', { text: 'Out and back: ' }), `${v.out_and_back.text[0].toUpperCase()}${v.out_and_back.text.slice(1)}.`));
     }
     if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
     this.notes(box, d);

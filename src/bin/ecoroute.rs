@@ -36,14 +36,17 @@ USAGE:
   JSON file (format ecoroute-route, as the page exports it).
   ecoroute diagnose --vehicle ID|FILE --measured FILE [--track GPX]
                     [--calibrate FILE... [--calibrate-track GPX...]]
-                    [--validate FILE [--validate-track GPX]] [--set KEY=VALUE]... [--json]
+                    [--validate FILE [--validate-track GPX] [--way-back]] [--set KEY=VALUE]... [--json]
 
   diagnose compares a measured trip (CSV: time_s, speed, optional grade or
   elevation, and battery power/voltage+current or fuel rate) with the model
   driving the same trace, and finds which unmodelled effect explains the gap;
   --calibrate first fits the vehicle on another trip of the same car (several
   files, or the flag repeated: on those trips joined end to end),
-  --validate carries the fitted effect to a second trip. FILE may also be a
+  --validate carries the fitted effect to a second trip; with --way-back that
+  trip is the same road driven the other way, and the two are also fitted
+  together (one tyre or drag factor for both, a headwind turning round),
+  which tells a headwind from tyres or drag. FILE may also be a
   component measurement: CSV `route,quantity,measured` (kWh per Appendix A row,
   routes as files relative to it). --track pairs the log with a GPX track of
   the same trip (aligned by the log's absolute times, ISO 8601 or seconds
@@ -126,6 +129,8 @@ struct Args {
     track: Option<String>,
     calibrate_track: Vec<String>,
     validate_track: Option<String>,
+    /// The --validate trip is the same road driven the other way.
+    way_back: bool,
     quick: bool,
     torque: bool,
     engine_speed: bool,
@@ -167,6 +172,7 @@ fn run() -> Result<(), Failure> {
             Long("track") => a.track = Some(p.value()?.to_string_lossy().to_string()),
             Long("calibrate-track") => a.calibrate_track.extend(p.values()?.map(|v| v.to_string_lossy().to_string())),
             Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
+            Long("way-back") => a.way_back = true,
             Long("quick") => a.quick = true,
             Long("torque") => a.torque = true,
             Long("engine-speed") => a.engine_speed = true,
@@ -376,6 +382,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     if a.validate_track.is_some() && a.validate.is_none() {
         return Err(Failure::Usage("--validate-track pairs a GPX track with the --validate log: give --validate FILE too".into()));
     }
+    if a.way_back && a.validate.is_none() {
+        return Err(Failure::Usage("--way-back says the --validate trip is the same road driven the other way: give --validate FILE too".into()));
+    }
     if !a.calibrate_track.is_empty() && a.calibrate_track.len() != a.calibrate.len() {
         return Err(Failure::Usage(format!(
             "--calibrate-track pairs a GPX track with each --calibrate log, in order: {} for {}; give one --calibrate FILE per --calibrate-track",
@@ -417,7 +426,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     }
     let trip = measured_from(path, &bytes, a.track.as_deref())?;
     let other = a.validate.as_deref().map(|p| read_measured(p, a.validate_track.as_deref())).transpose()?;
-    let mut d = diagnosis::diagnose(&adj, &trip, other.as_ref())?;
+    let mut d = diagnosis::diagnose_with(&adj, &trip, other.as_ref(), a.way_back)?;
     d.calibration = calibration;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&d).expect("serializable"));
@@ -457,7 +466,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
     if let Some(h) = &d.verdict_hint {
-        say!("  to tell them apart: {h}");
+        say!("  to tell them apart: {h} (--validate FILE --way-back)");
     }
     if !d.verdict_params.is_empty() {
         say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {:.3}±{:.3} {}", p.name, p.magnitude, p.uncertainty, p.unit)).collect::<Vec<_>>().join(", "));
@@ -466,6 +475,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     if let Some(val) = &d.validation {
         say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, val.gap_before_pct, val.gap_after_pct);
         say!("     {}", val.carry_text);
+        if let Some(j) = &val.out_and_back {
+            say!("     {}", j.text);
+        }
         for s in &val.by_regime {
             say!("     {:<24} {:>7.0} s  gap {:>+8.1} -> {:>+8.1} kJ", s.regime, s.time_s, s.residual_kj, s.residual_after_kj);
         }

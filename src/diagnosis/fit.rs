@@ -37,6 +37,11 @@ pub trait Observer {
     fn noise(&self) -> Option<&DriftNoise> {
         None
     }
+    /// Observations at which another trip begins (several trips fitted
+    /// together): a drift noise starts afresh there.
+    fn restarts(&self) -> &[usize] {
+        &[]
+    }
 }
 
 /// Simulated energies per observation for a base vehicle plus effects.
@@ -74,7 +79,7 @@ fn errors(obs: &dyn Observer, sim: &[f64], s: Subset) -> Vec<f64> {
     match obs.noise() {
         Some(n) => {
             let r: Vec<f64> = m.iter().zip(sim).map(|(a, b)| a - b).collect();
-            let (t, _) = n.innovations(&r, &keep);
+            let (t, _) = n.innovations_restarting(&r, &keep, obs.restarts());
             t.iter().zip(w).map(|(t, w)| w * t).collect()
         }
         None => (0..m.len()).map(|i| if keep(i) { w[i] * (m[i] - sim[i]).powi(2) } else { 0.0 }).collect(),

@@ -26,6 +26,7 @@ pub mod check;
 pub mod effects;
 pub mod fit;
 pub mod noise;
+pub mod out_and_back;
 pub mod shaft;
 pub mod table;
 pub mod trip;
@@ -150,6 +151,9 @@ pub struct Validation {
     /// When a headwind was the verdict or one of its ties: the second trip
     /// run as the way back, with that headwind from behind.
     pub turned_wind: Option<TurnedWind>,
+    /// When the second trip is the way back (`diagnose_with`): both trips
+    /// fitted together as one road out and back (`out_and_back`).
+    pub out_and_back: Option<out_and_back::OutAndBack>,
     /// What the second trip says of the effect (None when none was fitted).
     pub carry: Option<Carry>,
     /// The same in words, for reports.
@@ -333,6 +337,9 @@ impl Observer for WithFixed<'_> {
     fn noise(&self) -> Option<&noise::DriftNoise> {
         self.inner.noise()
     }
+    fn restarts(&self) -> &[usize] {
+        self.inner.restarts()
+    }
 }
 
 /// A vehicle with effects: in-model ones applied, post ones carried.
@@ -387,7 +394,7 @@ fn gap_pct(measured: f64, simulated: f64) -> f64 {
 
 /// Fits all candidates for `adj` to `obs` and chooses.
 pub fn select(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64) -> Selection {
-    select_with(obs, adj, fuel_kj, false)
+    select_with(obs, adj, fuel_kj, false, &[0])
 }
 
 /// Penalty per parameter when calibrating, on the held-out error: a
@@ -398,13 +405,28 @@ pub const CALIBRATION_LAMBDA: f64 = 0.02;
 /// `calibrating`: candidates at a bound stay in the ranking by their score
 /// and in the pool for pairs (a calibration may need an effect at its limit
 /// and another on top; a diagnosis reports such a fit, it does not choose it).
-fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bool) -> Selection {
+///
+/// `legs`: the first observation of each trip when several are fitted
+/// together (`[0]` for one). Whether a gap is within the noise is judged
+/// per trip, on the one furthest outside its band (two legs of one road
+/// out and back can have gaps of opposite signs that cancel in their sum);
+/// `gap_before_pct` is that trip's.
+fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bool, legs: &[usize]) -> Selection {
     let wrapped = WithFixed { inner: obs, post: adj.post.clone() };
     let obs: &dyn Observer = &wrapped;
     let v = &adj.vehicle;
     let base = fit::baseline(obs, v);
-    let m_sum: f64 = obs.measured().iter().sum();
-    let gap_before_pct = gap_pct(m_sum, base.full_sim.iter().sum());
+    let m = obs.measured();
+    let n = m.len();
+    let ranges: Vec<std::ops::Range<usize>> = legs.iter().enumerate().map(|(k, &a)| a.min(n)..legs.get(k + 1).copied().unwrap_or(n).min(n)).collect();
+    let leg_gap = |sim: &[f64], r: &std::ops::Range<usize>| gap_pct(m[r.clone()].iter().sum(), sim[r.clone()].iter().sum());
+    // The trip furthest outside its band, its gap and band.
+    let (worst, gap_before_pct, band) = ranges
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (k, leg_gap(&base.full_sim, r), trip_band_pct(adj.noise_gap_pct, r.len())))
+        .max_by(|a, b| (a.1.abs() / a.2).total_cmp(&(b.1.abs() / b.2)))
+        .unwrap_or((0, 0.0, trip_band_pct(adj.noise_gap_pct, n)));
     let mut singles: Vec<Candidate> = effects::candidates(v)
         .into_iter()
         .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
@@ -431,13 +453,12 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let mut ranked: Vec<Candidate> = singles.into_iter().chain(pairs).collect();
     ranked.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
     let best = ranked.first().filter(|c| (calibrating || !c.any_at_bound()) && c.score < base.score);
-    let band = trip_band_pct(adj.noise_gap_pct, obs.measured().len());
     let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
     let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
     let mut ties = Vec::new();
     let (chosen, verdict, reason) = match best {
         Some(c) => {
-            let after = gap_pct(m_sum, c.heldout_sim.iter().sum());
+            let after = ranges.get(worst).map_or(0.0, |r| leg_gap(&c.heldout_sim, r));
             if !calibrating && gap_before_pct.abs() > band && after.abs() > 0.5 * gap_before_pct.abs() {
                 (None, "unexplained".to_string(), format!("the best candidate, {}, leaves {after:+.1} % of a {gap_before_pct:+.1} % gap on held-out windows", c.name()))
             } else {
@@ -483,7 +504,7 @@ pub fn tie_hint(verdict: &str, ties: &[String]) -> Option<&'static str> {
     let wind = named.contains(&EffectKind::Headwind);
     let car = named.contains(&EffectKind::RollingResistance) || named.contains(&EffectKind::AeroDrag);
     (wind && car).then_some(
-        "a log of the same road driven the other way, given as the trip to validate on (--validate), tells them apart: tyres and drag carry over to it, but a headwind becomes a tailwind there, and the effect carried over then leaves a gap of the opposite sign",
+        "a log of the same road driven the other way, given as the second trip and marked as the way back, tells them apart: tyres and drag are the same on both, but a headwind becomes a tailwind there, and the two trips fitted together then name the one that fits both",
     )
 }
 
@@ -761,7 +782,7 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
         adj.fixed = constants.clone();
     }
     for _ in 0..CALIBRATION_STAGES {
-        let sel = select_with(&data, &adj, fuel_kj(&data, &adj), true);
+        let sel = select_with(&data, &adj, fuel_kj(&data, &adj), true, &[0]);
         gap_before.get_or_insert(sel.gap_before_pct);
         gap_after = sel.gap_before_pct;
         let Some(i) = sel.chosen else { break };
@@ -812,10 +833,30 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
 
 /// Diagnoses a measured trip for an (optionally calibrated) vehicle, and
 /// carries the chosen effect to a second trip when one is given.
-pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
+/// A measured trip's windows for the vehicle, with the calibration's
+/// discrepancy term and drift noise (as every diagnosis fits them).
+fn prepared(adj: &Adjusted, trip: &MeasuredTrip) -> Result<TripData> {
     let mut data = TripData::new(trip, &adj.vehicle)?;
     data.discrepancy = adj.discrepancy.clone();
     data.drift = adj.drift;
+    Ok(data)
+}
+
+/// Two trips of one road, the second driven the other way, fitted together
+/// (`out_and_back`): tells a headwind from tyres or drag.
+pub fn out_and_back(adj: &Adjusted, out: &MeasuredTrip, back: &MeasuredTrip) -> Result<out_and_back::OutAndBack> {
+    Ok(out_and_back::fit(adj, &prepared(adj, out)?, &prepared(adj, back)?))
+}
+
+pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
+    diagnose_with(adj, trip, validate, false)
+}
+
+/// [`diagnose`], and with `way_back` (the second trip is the same road
+/// driven the other way) the two trips also fitted together as one road out
+/// and back (`Validation.out_and_back`).
+pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>, way_back: bool) -> Result<Diagnosis> {
+    let data = prepared(adj, trip)?;
     let fuel = fuel_kj(&data, adj);
     let sel = select(&data, adj, fuel);
     let reports = effect_reports(&sel, &data);
@@ -871,9 +912,7 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
     };
     let validation = match validate {
         Some(other) => {
-            let mut d2 = TripData::new(other, &adj.vehicle)?;
-            d2.discrepancy = adj.discrepancy.clone();
-            d2.drift = adj.drift;
+            let d2 = prepared(adj, other)?;
             let m2: f64 = d2.measured_j.iter().sum();
             // One run before and one with the effect: the totals (over the
             // windows, as every fit counts them) and the regimes from them.
@@ -901,8 +940,9 @@ pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredT
                 let e = d2.step_energies(&a.vehicle, &a.post).1;
                 TurnedWind { headwind_mps: w, gap_after_pct: gap_pct(m2, d2.windows_from_steps(&trace2, &e).iter().sum()) }
             });
+            let out_and_back = way_back.then(|| out_and_back::fit(adj, &data, &d2));
             let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()), turned_wind);
-            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, carry, carry_text })
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, out_and_back, carry, carry_text })
         }
         None => None,
     };

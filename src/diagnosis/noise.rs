@@ -43,6 +43,13 @@ impl DriftNoise {
     /// variance (so with no drift it is the plain squared residual), 0 for
     /// the others, and Σ log S over the observed windows (for the likelihood).
     pub fn innovations(&self, r: &[f64], keep: &dyn Fn(usize) -> bool) -> (Vec<f64>, f64) {
+        self.innovations_restarting(r, keep, &[])
+    }
+
+    /// [`innovations`](Self::innovations) over several trips' windows one
+    /// after another: at each index in `restarts` a new trip begins, whose
+    /// drift owes nothing to the last one's (the filter starts afresh there).
+    pub fn innovations_restarting(&self, r: &[f64], keep: &dyn Fn(usize) -> bool, restarts: &[usize]) -> (Vec<f64>, f64) {
         let phi = (-self.window_s / self.tau_s.max(1e-9)).exp();
         let a2 = self.drift_j * self.drift_j;
         let q = a2 * (1.0 - phi * phi);
@@ -53,6 +60,9 @@ impl DriftNoise {
         let mut out = vec![0.0; r.len()];
         let mut log_s = 0.0;
         for (i, &y) in r.iter().enumerate() {
+            if restarts.contains(&i) {
+                (mean, var) = (0.0, a2);
+            }
             // Prior of (d_k, d_{k+1}), d_{k+1} = φ·d_k + ε.
             let (x0, mut x1) = (mean, phi * mean);
             let (p00, p01, mut p11) = (var, phi * var, phi * phi * var + q);
@@ -177,6 +187,22 @@ mod tests {
         let plain = DriftNoise { white_j: rms, drift_j: 0.0, tau_s: 300.0, window_s: 10.0 };
         assert!(n.neg2_loglik(&white) <= plain.neg2_loglik(&white) + 1e-6);
         assert!(DriftNoise::estimate(&white[..20], 10.0).is_none());
+    }
+
+    #[test]
+    fn a_new_trip_starts_the_filter_afresh() {
+        // Two trips' windows one after the other: the second trip's
+        // innovations are those of the second trip alone.
+        let n = DriftNoise { white_j: 1000.0, drift_j: 8000.0, tau_s: 300.0, window_s: 10.0 };
+        let (a, b) = (series(1000.0, 8000.0, 300.0, 40, 5), series(1000.0, 8000.0, 300.0, 30, 6));
+        let joined: Vec<f64> = a.iter().chain(&b).copied().collect();
+        let (t, _) = n.innovations_restarting(&joined, &|_| true, &[40]);
+        let (tb, _) = n.innovations(&b, &|_| true);
+        for (x, y) in t[40..].iter().zip(&tb) {
+            assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "{x} vs {y}");
+        }
+        let (t_cont, _) = n.innovations(&joined, &|_| true);
+        assert!((t_cont[40] - tb[0]).abs() > 1e-6, "without the restart the first window of the second trip owes to the first");
     }
 
     #[test]

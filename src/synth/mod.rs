@@ -87,6 +87,21 @@ impl Target {
     pub fn distance_m(&self) -> f64 {
         self.distances_m().last().copied().unwrap_or(0.0)
     }
+
+    /// The same road driven the other way: the samples in reverse order (the
+    /// last place first), each stretch's grade of the opposite sign. Its
+    /// speeds are the outward drive's backwards (a stop's deceleration
+    /// becomes a start's acceleration), so it is the way back of a road, not
+    /// a repeat of a cycle.
+    pub fn reversed(&self) -> Target {
+        let n = self.time_s.len();
+        let end = self.time_s.last().copied().unwrap_or(0.0);
+        let time_s = self.time_s.iter().rev().map(|t| end - t).collect();
+        let speed_mps = self.speed_mps.iter().rev().copied().collect();
+        // Stretch i → i+1 of the way back is stretch n−2−i → n−1−i out.
+        let grade_pct = (0..n).map(|i| -self.grade_pct[(n.saturating_sub(2)).saturating_sub(i)]).collect();
+        Target { name: format!("{}, driven back", self.name), time_s, speed_mps, grade_pct }
+    }
 }
 
 /// One unmodelled effect injected into a synthetic trip.

@@ -213,6 +213,33 @@ fn hills_add_grade_but_no_net_climb_and_cost_energy() {
 }
 
 #[test]
+fn the_way_back_is_the_same_road_with_the_climbs_turned_round() {
+    let out = target("udds").hilly(15.0, 2000.0);
+    let back = out.reversed();
+    let n = out.time_s.len();
+    assert_eq!(back.time_s.len(), n);
+    assert_eq!(back.time_s[0], 0.0);
+    assert!((back.distance_m() - out.distance_m()).abs() < 1e-6 * out.distance_m());
+    // Elevation along the way back, from its far end, is the way out's.
+    let elevation = |t: &Target| {
+        let x = t.distances_m();
+        let mut h = vec![0.0; n];
+        for k in 1..n {
+            h[k] = h[k - 1] + t.grade_pct[k - 1] / 100.0 * (x[k] - x[k - 1]);
+        }
+        h
+    };
+    let (h_out, h_back) = (elevation(&out), elevation(&back));
+    for k in 0..n {
+        let (a, b) = (h_out[k] - h_out[n - 1], h_back[n - 1 - k]);
+        assert!((a - b).abs() < 1e-6, "sample {k}: {a} vs {b}");
+    }
+    assert_eq!(back.speed_mps[0], out.speed_mps[n - 1]);
+    let again = back.reversed();
+    assert!(again.time_s.iter().zip(&out.time_s).all(|(a, b)| (a - b).abs() < 1e-9) && again.grade_pct == out.grade_pct, "driven back twice is the way out");
+}
+
+#[test]
 fn unsupported_combinations_are_errors() {
     let t = target("udds");
     assert!(try_generate(&car("camry-2018"), &t, Injection::RegenFraction { fraction: 0.5 }, Noise { level: 1.0 }, 1).is_err());

@@ -669,6 +669,16 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   await shot(page, '16b-diagnosis-tie-validated');
   assert.match(carry, /^The effect carries over/);
   assert.equal(/turned round on the second/.test(carry), named.includes('headwind'), carry);
+  // with a headwind named, both trips are also fitted together as out and
+  // back: the same tyres log both ways cannot be a wind that turned
+  const oab = await page.$('[data-testid=validation-out-and-back]');
+  assert.equal(Boolean(oab), named.includes('headwind'), 'the out-and-back fit is shown exactly when a headwind is named');
+  if (oab) {
+    const text = await oab.textContent();
+    t.diagnostic(`out and back: ${text}`);
+    assert.match(text, /^Out and back: Fitted together as one road out and back/);
+    assert.match(text, /trips say rolling_resistance 1\.[234]\d* ± /, text);
+  }
   await ctx.close();
 });
 
