@@ -65,6 +65,8 @@ export class DiagnosisView {
   constructor(deps) {
     this.d = deps;
     this.inputs = { measured: null, calibrate: null, validate: null };
+    // The validation trip is the way back of the measured one (both fitted together).
+    this.wayBack = false;
     this.source = 'upload';
     this.result = null; // the model's answer for the current inputs and vehicle
     this.failure = null; // message when the current inputs could not be diagnosed
@@ -87,6 +89,12 @@ export class DiagnosisView {
         if (files.length) await this.upload(slot, files);
       });
     }
+    const back = $('#diag-validate-way-back');
+    back.addEventListener('change', () => {
+      this.wayBack = back.checked;
+      if (this.inputs.measured && this.inputs.validate) this.run(this.inputs, this.source);
+      else this.d.persist();
+    });
     const more = $('#diag-calibrate-add-file');
     more.addEventListener('change', async () => {
       const files = [...more.files];
@@ -115,6 +123,7 @@ export class DiagnosisView {
     const out = { measured };
     if (extras) {
       for (const slot of ['calibrate', 'validate']) if (this.inputs[slot] && this.compacts[slot]) out[slot] = { file: this.inputs[slot].file, compact: this.compacts[slot] };
+      if (out.validate && this.wayBack) out.wayBack = true;
     }
     return out;
   }
@@ -201,6 +210,7 @@ export class DiagnosisView {
     this.compacts = { measured: null, calibrate: null, validate: null };
     this.inputs = { measured: null, calibrate: null, validate: null };
     this.source = source;
+    this.wayBack = Boolean(shared?.wayBack);
     if (!shared) { this.ranFor = null; this.render(); return true; }
     const next = { measured: null, calibrate: null, validate: null };
     const enc = new TextEncoder();
@@ -250,6 +260,7 @@ export class DiagnosisView {
       if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
       if (next.validate) req.validate_file = next.validate.file;
+      if (next.validate && this.wayBack) req.validate_way_back = true;
       res = await this.d.callDiagnosis('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
       for (const k of slots) if (next[k]?.fixedCompact) compacts[k] = next[k].fixedCompact;
       if (!compacts.measured && res.kind === 'trip') compacts.measured = res.compact;
@@ -331,6 +342,7 @@ export class DiagnosisView {
   }
 
   renderInputs() {
+    $('#diag-validate-way-back').checked = this.wayBack;
     for (const slot of ['measured', 'calibrate', 'validate']) {
       const at = clear($(`#diag-${slot}-name`));
       const item = this.inputs[slot];
@@ -354,7 +366,18 @@ export class DiagnosisView {
     return el('div', { class: cls },
       el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),
       (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: 'Fitted: ' }), d.verdict_params.map((p) => `${p.name} ${paramText(p)}`).join('; ')) : null,
-      el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }));
+      el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }),
+      this.wayBackLine(d.validation?.out_and_back));
+  }
+
+  /** With the way back: what the two trips say together, next to the one trip's verdict. */
+  wayBackLine(j) {
+    if (!j) return null;
+    const fitted = (j.params || []).map((p) => `${p.name} ${paramText(p)}`).join('; ');
+    const same = j.verdict === this.result?.diagnosis?.verdict;
+    return el('p', { class: 'verdict-way-back', dataset: { testid: 'verdict-way-back' } },
+      el('span', { class: 'muted', text: 'With the way back: ' }), el('strong', { text: j.verdict }),
+      fitted ? ` (${fitted})` : '', same ? ' — the two trips agree with this one.' : ' — the two trips together name this instead (below, Out and back).');
   }
 
   /** The gap split at the motor shaft (a BEV log with its motor torque): both sides, and each side's candidates. */

@@ -132,17 +132,18 @@ function unpackTrip(p, where) {
   return { file, compact: { name, ...cols } };
 }
 
-/** The diagnosis part: `{measured: {kind: 'trip', file, compact} | {kind: 'table', file, text}, calibrate?, validate?}`. */
+/** The diagnosis part: `{measured: {kind: 'trip', file, compact} | {kind: 'table', file, text}, calibrate?, validate?, wayBack?}`. */
 function packDiagnosis(d) {
   const w = { m: d.measured.kind === 'table' ? { f: d.measured.file, x: d.measured.text } : packTrip(d.measured) };
   if (d.calibrate) w.c = packTrip(d.calibrate);
   if (d.validate) w.v = packTrip(d.validate);
+  if (d.validate && d.wayBack) w.b = 1;
   return w;
 }
 
 function unpackDiagnosis(w) {
   if (!isObj(w)) fail('diagnosis: expected an object');
-  onlyKeys(w, ['m', 'c', 'v'], 'diagnosis');
+  onlyKeys(w, ['m', 'c', 'v', 'b'], 'diagnosis');
   if (!isObj(w.m)) fail('diagnosis.measured: expected an object');
   let measured;
   if ('x' in w.m) {
@@ -154,6 +155,10 @@ function unpackDiagnosis(w) {
   const out = { measured };
   if (w.c !== undefined) out.calibrate = unpackTrip(w.c, 'diagnosis.calibrate');
   if (w.v !== undefined) out.validate = unpackTrip(w.v, 'diagnosis.validate');
+  if (w.b !== undefined) {
+    if (w.b !== 1 || !out.validate) fail('diagnosis.way_back: expected 1, with a validation trip');
+    out.wayBack = true;
+  }
   return out;
 }
 

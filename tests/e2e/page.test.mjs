@@ -669,16 +669,38 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   await shot(page, '16b-diagnosis-tie-validated');
   assert.match(carry, /^The effect carries over/);
   assert.equal(/turned round on the second/.test(carry), named.includes('headwind'), carry);
-  // with a headwind named, both trips are also fitted together as out and
-  // back: the same tyres log both ways cannot be a wind that turned
-  const oab = await page.$('[data-testid=validation-out-and-back]');
-  assert.equal(Boolean(oab), named.includes('headwind'), 'the out-and-back fit is shown exactly when a headwind is named');
-  if (oab) {
-    const text = await oab.textContent();
-    t.diagnostic(`out and back: ${text}`);
-    assert.match(text, /^Out and back: Fitted together as one road out and back/);
-    assert.match(text, /trips say rolling_resistance 1\.[234]\d* ± /, text);
-  }
+  // marked as the way back, the two are fitted together as one road out and
+  // back (one tyre factor for both, a wind turning round): the same tyres
+  // log both ways names the tyres, whatever the one trip tied them with
+  assert.equal(await page.$('[data-testid=validation-out-and-back]'), null, 'not fitted together until marked as the way back');
+  await page.check('[data-testid=validate-way-back]');
+  await page.waitForSelector('[data-testid=validation-out-and-back]');
+  await diagDone(page);
+  assert.equal(await errorText(page), '');
+  const oab = await page.textContent('[data-testid=validation-out-and-back]');
+  t.diagnostic(`out and back: ${oab}`);
+  assert.match(oab, /^Out and back: Fitted together as one road out and back/);
+  assert.match(oab, /trips say rolling_resistance 1\.[234]\d* ± /, oab);
+  // and the verdict says so next to the one trip's
+  const line = await page.textContent('[data-testid=verdict-way-back]');
+  assert.match(line, /^With the way back: rolling_resistance \(rolling_resistance 1\.\d+ ± [\d.]+ × c_rr\) — the two trips (agree|together name)/, line);
+  assert.equal(/agree/.test(line), verdict === 'rolling_resistance', line);
+  await page.locator('[data-testid=validation-out-and-back]').scrollIntoViewIfNeeded();
+  await shot(page, '16c-diagnosis-out-and-back');
+  // a reload keeps the mark (this link is too long for the three trips;
+  // the link's own carrying of it is tested with the short trips below)
+  await shareUrl(page);
+  await page.reload();
+  await diagDone(page);
+  assert.equal(await errorText(page), '');
+  assert.ok(await page.isChecked('[data-testid=validate-way-back]'));
+  // (from the 1 Hz copies this browser keeps: the same verdict, the numbers close)
+  assert.match(await page.textContent('[data-testid=validation-out-and-back]'), /trips say rolling_resistance 1\.[234]\d* ± /);
+  // unmarked again: back to the validation alone
+  await page.uncheck('[data-testid=validate-way-back]');
+  await page.waitForSelector('[data-testid=validation-out-and-back]', { state: 'detached' });
+  await diagDone(page);
+  assert.match(await page.textContent('[data-testid=validation-carry]'), /^The effect carries over/);
   await ctx.close();
 });
 
@@ -806,7 +828,22 @@ test('calibration and validation trips: shown, carried by the link, re-run when 
   assert.ok(await fresh.locator('[data-testid=validation]').count());
   assert.equal(await fresh.textContent('[data-testid=validation-carry]'), carry);
   assert.equal(await errorText(fresh), '');
+  assert.equal(await fresh.isChecked('[data-testid=validate-way-back]'), false);
   await ctx2.close();
+  // marked as the way back, the link carries the mark and the pair's fit
+  await page.check('[data-testid=validate-way-back]');
+  await page.waitForSelector('[data-testid=validation-out-and-back]');
+  await diagDone(page);
+  const oab = await page.textContent('[data-testid=validation-out-and-back]');
+  const backUrl = await shareUrl(page);
+  assert.notEqual(backUrl, url);
+  const ctx3 = await context();
+  const fresh3 = await open(ctx3, backUrl.slice(server.url.length));
+  await diagDone(fresh3);
+  assert.equal(await errorText(fresh3), '');
+  assert.ok(await fresh3.isChecked('[data-testid=validate-way-back]'));
+  assert.equal(await fresh3.textContent('[data-testid=validation-out-and-back]'), oab);
+  await ctx3.close();
   // another vehicle: the diagnosis re-runs for it
   await page.selectOption('[data-testid=vehicle-select]', 'leaf-2013');
   await page.waitForFunction(() => document.querySelector('[data-testid=diagnosis]').dataset.state === 'done' && /Nissan Leaf/.test(document.querySelector('[data-testid=diagnosis]').textContent));
