@@ -30,6 +30,20 @@ fn withheld_effect_check_quick_set() {
     }
 }
 
+/// The quick set with each trip's way back (`diagnose-check --way-back`):
+/// the two fitted together name at least as many effects as the trip alone,
+/// and still `none` on the no-effect pairs.
+#[test]
+fn withheld_effect_check_quick_set_with_the_way_back() {
+    let alone = quick();
+    let pairs = check::run_with(&["i3-2014", "camry-2018"], 1.0, true, 0, check::Logs { way_back: true, ..Default::default() }).unwrap();
+    println!("alone {:.1} %, with the way back {:.1} %\n{}", alone.identification_pct, pairs.identification_pct, pairs.confusion_markdown());
+    assert_eq!(pairs.cases.len(), alone.cases.len());
+    assert!(pairs.identification_pct >= alone.identification_pct, "with the way back {:.1} %, alone {:.1} %", pairs.identification_pct, alone.identification_pct);
+    assert!(pairs.none_pct >= 90.0, "none {:.1} %", pairs.none_pct);
+    assert!(pairs.median_magnitude_error_pct <= 20.0 && pairs.median_gap_ratio <= 1.0 / 3.0, "{:.1} % {:.3}", pairs.median_magnitude_error_pct, pairs.median_gap_ratio);
+}
+
 /// Known miss (docs/diagnosis.md): 65.0 % on the full set; the i3 is at
 /// 84 %, its tyres and headwind traded with each other on steady routes
 /// under the elevation's drift; the Camry at 46 %, because the thesis'
@@ -61,15 +75,16 @@ fn the_way_back_tells_the_generators_headwind_from_its_tyres() {
     let injections = check::injections(true, false);
     let (mut alone, mut together, mut n) = (0, 0, 0);
     for (k, inj) in injections.iter().enumerate() {
-        let (truth, back) = match *inj {
-            Injection::Headwind { mps } => (mps, Injection::Headwind { mps: -mps }),
-            Injection::RollingResistance { factor } => (factor, *inj),
+        let truth = match *inj {
+            Injection::Headwind { mps } => mps,
+            Injection::RollingResistance { factor } => factor,
             _ => continue,
         };
+        let back = check::way_back_injection(*inj);
         // The check's seeds: its second route, after the first's trips.
         let seed = 1 + injections.len() as u64 + k as u64 + 1;
         let out = parse(&synth::generate(&car, &hwfet, *inj, noise, seed));
-        let way_back = parse(&synth::generate(&car, &hwfet.reversed(), back, noise, seed + 500_000));
+        let way_back = parse(&synth::generate(&car, &hwfet.reversed(), back, noise, seed + check::WAY_BACK_SEED));
         let d = diagnosis::diagnose_with(&adj, &out, Some(&way_back), true).unwrap();
         let pair = d.validation.as_ref().and_then(|v| v.out_and_back.as_ref()).expect("fitted together");
         println!("{} {truth}: alone {}, together {}", inj.name(), d.verdict, pair.text);
@@ -159,6 +174,26 @@ fn real_i3_summer_calibration_transfers_within_5_pct() {
     for t in ["TripA15", "TripA16", "TripA26"] {
         let d = diagnosis::diagnose(&adj, &tum(t).unwrap(), None).unwrap();
         assert!(d.gap_before_pct.abs() < 5.0, "{t}: {:+.1} %", d.gap_before_pct);
+    }
+}
+
+/// The summer pair TripA15 / TripA16 (an hour apart, roughly the reverse
+/// road), fitted together as out and back: measured 2026-12-21, a headwind
+/// of −2.86 ± 0.67 m/s on A15 (calibrated on A22) and −3.22 ± 1.23 m/s (on
+/// A26), both legs then inside their ±4 % band; alone, A15 is called
+/// `aero_drag` with the headwind tied, and with the two gaps' sum (−1.1 %
+/// from A22) a pair judged on its whole gap would have needed no effect.
+#[test]
+fn real_i3_summer_pair_fitted_as_out_and_back_names_a_wind() {
+    for c in ["TripA22", "TripA26"] {
+        let Some(cal) = tum(c) else { return };
+        let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
+        let j = diagnosis::out_and_back(&adj, &tum("TripA15").unwrap(), &tum("TripA16").unwrap()).unwrap();
+        assert_eq!(j.verdict, "headwind", "from {c}: {}", j.text);
+        let w = j.params.iter().find(|p| p.name == "headwind").unwrap();
+        assert!((-4.5..-2.0).contains(&w.magnitude) && w.uncertainty < 1.5, "from {c}: {}", j.text);
+        assert!(j.out_gap_before_pct < -5.0 && j.back_gap_before_pct > 5.0, "from {c}: {}", j.text);
+        assert!(j.out_gap_after_pct.abs() < 4.0 && j.back_gap_after_pct.abs() < 4.0, "from {c}: {}", j.text);
     }
 }
 

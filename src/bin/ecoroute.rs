@@ -57,7 +57,7 @@ USAGE:
                     writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL] [--torque]
                  [--engine-speed] [--seed N]
-  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--engine-speed] [--json]
+  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--engine-speed] [--way-back] [--json]
 
   synth writes a synthetic measured trip (CSV) of a BEV or conventional preset
   driving ROUTE, from an independent forward-facing 10 Hz simulation, with one
@@ -73,7 +73,9 @@ USAGE:
   matrix, magnitude errors and held-out gaps; with --torque the i3's logs also
   have the motor torque (as the TU Munich logs do), so its diagnoses split the
   gap at the motor shaft; with --engine-speed the Camry's logs also have the
-  engine speed, which the model's engine then runs at.
+  engine speed, which the model's engine then runs at; with --way-back each
+  trip is also driven back (a headwind turned round) and the two are
+  diagnosed together.
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -522,7 +524,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         Err(_) => 0,
         Ok(s) => s.trim().parse().map_err(|_| Error::input(SEED_OFFSET, format!("expected a whole number of at least 0, got `{s}`")))?,
     };
-    let logs = diagnosis::check::Logs { motor_torque: a.torque, engine_speed: a.engine_speed };
+    let logs = diagnosis::check::Logs { motor_torque: a.torque, engine_speed: a.engine_speed, way_back: a.way_back };
     let r = diagnosis::check::run_with(&["i3-2014", "camry-2018"], noise, a.quick, offset, logs)?;
     if a.json {
         say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
@@ -532,7 +534,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         let list: Vec<String> = c.effects.iter().map(|p| format!("{} {:.3}", p.name, p.magnitude)).collect();
         say!("calibration on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, list.join(", "), c.gap_before_pct, c.gap_after_pct);
     }
-    say!("\n{} trips at noise level {noise}\n", r.cases.len());
+    say!("\n{} trips at noise level {noise}{}\n", r.cases.len(), if a.way_back { ", each with its way back, the two fitted together" } else { "" });
     say!("{}", r.confusion_markdown());
     say!("identified: {:.1} % of trips with an effect (target >= 90 %)", r.identification_pct);
     say!("  of them larger than their noise band: {} trips, {:.1} % identified", r.above_band_n, r.above_band_identification_pct);

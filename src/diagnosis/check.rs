@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::{calibrate, diagnose, Adjusted};
+use super::{calibrate, diagnose_with, Adjusted};
 use crate::error::Result;
 use crate::io::{measured, route_csv};
 use crate::route::Route;
@@ -182,7 +182,8 @@ pub fn run_seeded(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u
 }
 
 /// Channels the synthetic logs have beyond the standard set (speed,
-/// elevation, ambient and the energy channel).
+/// elevation, ambient and the energy channel), and whether each trip comes
+/// with its way back.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Logs {
     /// The BEV's logs also have the motor torque, as the TU Munich logs do,
@@ -191,6 +192,22 @@ pub struct Logs {
     /// The conventional car's logs also have the engine speed, as an OBD
     /// logger reads it, which the model's engine then runs at.
     pub engine_speed: bool,
+    /// Each trip is also driven back (`Target::reversed`, its own seed
+    /// [`WAY_BACK_SEED`] later, a headwind turned round, every other effect
+    /// the same), and the verdict is the two fitted together
+    /// (`super::out_and_back`). Not the one-trip check.
+    pub way_back: bool,
+}
+
+/// Seed distance between a check trip and its way back.
+pub const WAY_BACK_SEED: u64 = 500_000;
+
+/// The effect on the way back: the same, with a headwind turned round.
+pub fn way_back_injection(inj: Injection) -> Injection {
+    match inj {
+        Injection::Headwind { mps } => Injection::Headwind { mps: -mps },
+        other => other,
+    }
 }
 
 /// [`run_seeded`] with more channels in the logs (calibration drive and
@@ -210,21 +227,28 @@ pub fn run_with(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64
         calibrations.push(cal);
         let mut seed = offset + 1 + 10_000 * vi as u64;
         for target in targets(quick) {
+            let back_target = target.reversed();
             for inj in injections(bev, quick) {
                 seed += 1;
-                let st = match inj {
-                    Injection::AccessoryPower { .. } if bev => synth::generate(&winter, &target, inj, noise, seed),
-                    _ => synth::generate(&car, &target, inj, noise, seed),
-                };
-                cases.push(one(&adj, id, &target.name, &st, seed)?);
+                let c = if bev && matches!(inj, Injection::AccessoryPower { .. }) { &winter } else { &car };
+                let st = synth::generate(c, &target, inj, noise, seed);
+                let back = if logs.way_back { Some(trip_of(&synth::generate(c, &back_target, way_back_injection(inj), noise, seed + WAY_BACK_SEED))?) } else { None };
+                cases.push(one(&adj, id, &target.name, &st, back.as_ref(), seed)?);
             }
         }
     }
     Ok(summarise(noise_level, calibrations, cases))
 }
 
-fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, seed: u64) -> Result<CaseResult> {
-    let d = diagnose(adj, &trip_of(st)?, None)?;
+/// One trip's case; with `back` (its way back) judged on the two fitted
+/// together, the gaps the first trip's (held out).
+fn one(adj: &Adjusted, id: &str, route: &str, st: &synth::SynthTrip, back: Option<&measured::MeasuredTrip>, seed: u64) -> Result<CaseResult> {
+    let mut d = diagnose_with(adj, &trip_of(st)?, back, back.is_some())?;
+    if let Some(j) = d.validation.take().and_then(|v| v.out_and_back) {
+        (d.verdict, d.verdict_params, d.verdict_ties) = (j.verdict, j.params, j.ties);
+        d.verdict_effects = d.verdict_params.iter().map(|p| p.name.clone()).collect();
+        (d.gap_before_pct, d.gap_after_pct) = (j.out_gap_before_pct, j.out_gap_after_pct);
+    }
     let injected = st.injection.name().to_string();
     let fitted_magnitude = if d.verdict == injected {
         d.verdict_params.iter().find(|p| p.name == injected).map(|p| p.magnitude)

@@ -835,8 +835,9 @@ test('calibration and validation trips: shown, carried by the link, re-run when 
   await page.waitForSelector('[data-testid=validation-out-and-back]');
   await diagDone(page);
   const oab = await page.textContent('[data-testid=validation-out-and-back]');
-  const backUrl = await shareUrl(page);
-  assert.notEqual(backUrl, url);
+  // (the link is rewritten when the page's state is saved: wait for it)
+  await page.waitForFunction((old) => document.querySelector('[data-testid=share-url]').value !== old, url);
+  const backUrl = await page.inputValue('[data-testid=share-url]');
   const ctx3 = await context();
   const fresh3 = await open(ctx3, backUrl.slice(server.url.length));
   await diagDone(fresh3);
