@@ -183,12 +183,22 @@ fn real_i3_summer_calibration_transfers_within_5_pct() {
 /// A26), both legs then inside their ±4 % band; alone, A15 is called
 /// `aero_drag` with the headwind tied, and with the two gaps' sum (−1.1 %
 /// from A22) a pair judged on its whole gap would have needed no effect.
+/// The torque does not back the wind (below).
 #[test]
 fn real_i3_summer_pair_fitted_as_out_and_back_names_a_wind() {
     for c in ["TripA22", "TripA26"] {
         let Some(cal) = tum(c) else { return };
         let (adj, _) = diagnosis::calibrate(&i3(), &cal).unwrap();
-        let j = diagnosis::out_and_back(&adj, &tum("TripA15").unwrap(), &tum("TripA16").unwrap()).unwrap();
+        let d = diagnosis::diagnose_with(&adj, &tum("TripA15").unwrap(), Some(&tum("TripA16").unwrap()), true).unwrap();
+        let v = d.validation.unwrap();
+        let j = v.out_and_back.unwrap();
+        // At the motor shaft (the logs' torque) both legs need less than
+        // the model (A15 −26 %, A16 −10 % from A22): the torque does not
+        // show the wind's opposite signs (docs/diagnosis.md).
+        let s = v.out_and_back_at_shaft.expect("the TU Munich logs have the motor torque");
+        println!("from {c}: {}\nat the shaft: {}", j.text, s.text);
+        assert!(s.out_gap_before_pct < 0.0 && s.back_gap_before_pct < 0.0, "from {c}: {}", s.text);
+        assert!([s.out_gap_after_pct, s.back_gap_after_pct, s.gap_before_pct].iter().all(|x| x.is_finite()));
         assert_eq!(j.verdict, "headwind", "from {c}: {}", j.text);
         let w = j.params.iter().find(|p| p.name == "headwind").unwrap();
         assert!((-4.5..-2.0).contains(&w.magnitude) && w.uncertainty < 1.5, "from {c}: {}", j.text);

@@ -510,6 +510,7 @@ export class DiagnosisView {
       if (v.carry_text) lines.push(el('p', { class: `diag-extra carry ${v.carry || ''}`, dataset: { testid: 'validation-carry' } }, `${v.carry_text[0].toUpperCase()}${v.carry_text.slice(1)}.`));
       // Both trips fitted together as one road out and back (the core's sentence).
       if (v.out_and_back) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back' } }, el('strong', { text: 'Out and back: ' }), `${v.out_and_back.text[0].toUpperCase()}${v.out_and_back.text.slice(1)}.`));
+      if (v.out_and_back_at_shaft) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back-shaft' } }, el('strong', { text: 'Out and back at the motor shaft (the logged torque): ' }), `${v.out_and_back_at_shaft.text[0].toUpperCase()}${v.out_and_back_at_shaft.text.slice(1)}.`));
     }
     if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
     this.notes(box, d);

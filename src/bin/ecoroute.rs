@@ -480,6 +480,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         if let Some(j) = &val.out_and_back {
             say!("     {}", j.text);
         }
+        if let Some(j) = &val.out_and_back_at_shaft {
+            say!("     at the motor shaft (the logged torque against the model's road side), {}", j.text);
+        }
         for s in &val.by_regime {
             say!("     {:<24} {:>7.0} s  gap {:>+8.1} -> {:>+8.1} kJ", s.regime, s.time_s, s.residual_kj, s.residual_after_kj);
         }

@@ -154,6 +154,9 @@ pub struct Validation {
     /// When the second trip is the way back (`diagnose_with`): both trips
     /// fitted together as one road out and back (`out_and_back`).
     pub out_and_back: Option<out_and_back::OutAndBack>,
+    /// The same at the motor shaft, when both logs have the motor torque
+    /// (`shaft::out_and_back`): the road sides of the two trips together.
+    pub out_and_back_at_shaft: Option<out_and_back::OutAndBack>,
     /// What the second trip says of the effect (None when none was fitted).
     pub carry: Option<Carry>,
     /// The same in words, for reports.
@@ -842,12 +845,6 @@ fn prepared(adj: &Adjusted, trip: &MeasuredTrip) -> Result<TripData> {
     Ok(data)
 }
 
-/// Two trips of one road, the second driven the other way, fitted together
-/// (`out_and_back`): tells a headwind from tyres or drag.
-pub fn out_and_back(adj: &Adjusted, out: &MeasuredTrip, back: &MeasuredTrip) -> Result<out_and_back::OutAndBack> {
-    Ok(out_and_back::fit(adj, &prepared(adj, out)?, &prepared(adj, back)?))
-}
-
 pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
     diagnose_with(adj, trip, validate, false)
 }
@@ -941,8 +938,9 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
                 TurnedWind { headwind_mps: w, gap_after_pct: gap_pct(m2, d2.windows_from_steps(&trace2, &e).iter().sum()) }
             });
             let out_and_back = way_back.then(|| out_and_back::fit(adj, &data, &d2));
+            let out_and_back_at_shaft = if way_back { shaft::out_and_back((trip, &data), (other, &d2), shaft_adj) } else { None };
             let (carry, carry_text) = carry_reading(&verdict.0, &verdict.3, gap_before_pct, gap_after_pct, trip_band_pct(adj.noise_gap_pct, d2.measured_j.len()), turned_wind);
-            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, out_and_back, carry, carry_text })
+            Some(Validation { trip: d2.name.clone(), measured_kj: m2 / 1000.0, simulated_kj: s_before / 1000.0, corrected_kj: s_after / 1000.0, gap_before_pct, gap_after_pct, by_regime, turned_wind, out_and_back, out_and_back_at_shaft, carry, carry_text })
         }
         None => None,
     };

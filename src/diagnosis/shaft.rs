@@ -168,6 +168,18 @@ pub fn split(trip: &MeasuredTrip, data: &TripData, adj: &Adjusted) -> Option<(Sh
     Some((split, road_sel, pt_sel))
 }
 
+/// A trip and its way back compared at the motor shaft (both logs with the
+/// torque, a BEV): their road sides fitted together (`super::out_and_back`),
+/// on the split's vehicle. A wind, tyres or drag act here; the battery's
+/// losses and loads do not.
+pub fn out_and_back(out: (&MeasuredTrip, &TripData), back: (&MeasuredTrip, &TripData), adj: &Adjusted) -> Option<super::out_and_back::OutAndBack> {
+    if out.1.channel != Channel::Battery || back.1.channel != Channel::Battery {
+        return None;
+    }
+    let road = |(trip, data): (&MeasuredTrip, &TripData)| measured_shaft_w(trip, &adj.vehicle).map(|w| data.on_channel(Channel::MotorShaft, &w));
+    Some(super::out_and_back::fit(adj, &road(out)?, &road(back)?))
+}
+
 /// The vehicle's constants for the split, fitted on a calibration trip with
 /// a motor torque: the motor loss factor and the base accessory load on the
 /// powertrain side, jointly (what the car's motor and its always-on loads

@@ -602,6 +602,17 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   assert.equal(await verdictName(fresh), 'accessory_power');
   assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side]').count(), 2);
   assert.equal(await fresh.locator('[data-testid=shaft] tr[data-side=powertrain] .side-verdict').textContent(), 'accessory_power');
+  // the same log as its own way back: the road sides at the shaft are fitted together too
+  await fresh.setInputFiles('[data-testid=validate-upload]', TORQUE_TRIP);
+  await fresh.waitForSelector('[data-testid=validation-carry]');
+  await fresh.check('[data-testid=validate-way-back]');
+  await fresh.waitForSelector('[data-testid=validation-out-and-back-shaft]');
+  await diagDone(fresh);
+  assert.equal(await errorText(fresh), '');
+  const atShaft = await fresh.textContent('[data-testid=validation-out-and-back-shaft]');
+  t.diagnostic(atShaft);
+  assert.match(atShaft, /^Out and back at the motor shaft \(the logged torque\): Fitted together/);
+  assert.doesNotMatch(atShaft, /trips say headwind/);
   await ctx.close();
 });
 
