@@ -367,14 +367,15 @@ export class DiagnosisView {
       el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),
       (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: 'Fitted: ' }), d.verdict_params.map((p) => `${p.name} ${paramText(p)}`).join('; ')) : null,
       el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }),
-      this.wayBackLine(d.validation?.out_and_back));
+      this.wayBackLine(d));
   }
 
   /** With the way back: what the two trips say together, next to the one trip's verdict. */
-  wayBackLine(j) {
+  wayBackLine(d) {
+    const j = d.validation?.out_and_back;
     if (!j) return null;
     const fitted = (j.params || []).map((p) => `${p.name} ${paramText(p)}`).join('; ');
-    const same = j.verdict === this.result?.diagnosis?.verdict;
+    const same = j.verdict === d.verdict;
     return el('p', { class: 'verdict-way-back', dataset: { testid: 'verdict-way-back' } },
       el('span', { class: 'muted', text: 'With the way back: ' }), el('strong', { text: j.verdict }),
       fitted ? ` (${fitted})` : '', same ? ' — the two trips agree with this one.' : ' — the two trips together name this instead (below, Out and back).');

@@ -834,8 +834,6 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     Ok((adj, cal))
 }
 
-/// Diagnoses a measured trip for an (optionally calibrated) vehicle, and
-/// carries the chosen effect to a second trip when one is given.
 /// A measured trip's windows for the vehicle, with the calibration's
 /// discrepancy term and drift noise (as every diagnosis fits them).
 fn prepared(adj: &Adjusted, trip: &MeasuredTrip) -> Result<TripData> {
@@ -845,6 +843,8 @@ fn prepared(adj: &Adjusted, trip: &MeasuredTrip) -> Result<TripData> {
     Ok(data)
 }
 
+/// Diagnoses a measured trip for an (optionally calibrated) vehicle, and
+/// carries the chosen effect to a second trip when one is given.
 pub fn diagnose(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>) -> Result<Diagnosis> {
     diagnose_with(adj, trip, validate, false)
 }
