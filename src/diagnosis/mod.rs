@@ -459,6 +459,8 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
     let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
     let mut ties = Vec::new();
+    // Several trips: the one the band was judged on.
+    let the_gap = if ranges.len() > 1 { format!("the gap of trip {} of {} (the furthest outside its band)", worst + 1, ranges.len()) } else { "the gap".to_string() };
     let (chosen, verdict, reason) = match best {
         Some(c) => {
             let after = ranges.get(worst).map_or(0.0, |r| leg_gap(&c.heldout_sim, r));
@@ -485,8 +487,8 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
                 (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
             }
         }
-        None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("the gap is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
-        None => (None, "unexplained".to_string(), format!("the gap is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
+        None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("{the_gap} is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
+        None => (None, "unexplained".to_string(), format!("{the_gap} is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
     };
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
 }
