@@ -423,6 +423,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
                 say!("  {:<24} {:<20} {:>9} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route.chars().take(24).collect::<String>(), r.quantity, r.unit, r.measured, r.simulated, r.gap_pct, r.corrected, r.gap_after_pct);
             }
             print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
+            if a.validate.is_some() {
+                say!("  note: a component table is diagnosed on its own rows: the --validate trip is not used");
+            }
         }
         return Ok(());
     }
