@@ -147,6 +147,12 @@ fn diagnosis(c: &mut Criterion) {
     let cal = synth::generate(&car, &ecoroute::diagnosis::check::calibration_target(), Injection::None, Noise { level: 1.0 }, 1000);
     let (adj, _) = ecoroute::diagnosis::calibrate(&v, &ecoroute::io::measured::parse("cal.csv", &cal.csv).unwrap()).unwrap();
     g.bench_function("diagnose_udds_trip_calibrated", |b| b.iter(|| diagnose(&adj, black_box(&trip), None).unwrap()));
+    // With the same road driven back as the second trip: validated on it
+    // alone, and fitted together with it (`--way-back`).
+    let back_t = synth::generate(&car, &Target::from_route(&route("routes/cycles/udds.csv")).reversed(), Injection::AccessoryPower { watts: 2500.0 }, Noise { level: 1.0 }, 4);
+    let back = ecoroute::io::measured::parse("udds-back.csv", &back_t.csv).unwrap();
+    g.bench_function("diagnose_udds_trip_calibrated_validated", |b| b.iter(|| ecoroute::diagnosis::diagnose_with(&adj, black_box(&trip), Some(&back), false).unwrap()));
+    g.bench_function("diagnose_udds_trip_calibrated_way_back", |b| b.iter(|| ecoroute::diagnosis::diagnose_with(&adj, black_box(&trip), Some(&back), true).unwrap()));
     g.finish();
 }
 
