@@ -664,7 +664,9 @@ fn by_window_fold(data: &TripData, trace: &[Step], per_fold: &[Vec<f64>]) -> Vec
 
 /// Simulated fuel energy of a trip (bounds the cold-start penalty), kJ.
 fn fuel_kj(trip: &TripData, adj: &Adjusted) -> f64 {
-    if trip.channel == Channel::Battery {
+    // No fuel in the comparison (the battery, or the road side at the
+    // motor shaft): no model run needed.
+    if matches!(trip.channel, Channel::Battery | Channel::MotorShaft) {
         return 0.0;
     }
     let (trace, _) = trip.step_energies(&adj.vehicle, &[]);
