@@ -384,13 +384,14 @@ fn effects_a_steady_cruise_cannot_separate_are_reported_as_ties() {
     let named: Vec<&str> = std::iter::once(d.verdict.as_str()).chain(d.verdict_ties.iter().map(|s| s.as_str())).collect();
     assert!(named.contains(&"rolling_resistance") && named.contains(&"headwind"), "verdict {} with ties {:?} ({})", d.verdict, d.verdict_ties, d.verdict_reason);
     assert!(d.verdict_reason.contains("hard to tell apart"), "{}", d.verdict_reason);
-    assert!(d.verdict_hint.as_deref().is_some_and(|h| h.contains("driven the other way")), "{:?}", d.verdict_hint);
+    assert!(d.verdict_hint.as_deref().is_some_and(|h| h.contains("driven the other way")) && d.verdict_hint_way_back, "{:?}", d.verdict_hint);
     // On UDDS (speeds from 0 to 25 m/s) the same tyres are told apart.
     let csv = with_power_noise(&model_trip_csv(&v, &cycle("udds"), &[(EffectKind::RollingResistance, 1.3)]), 3.0);
     let d = diagnose(&Adjusted::new(&v), &measured::parse("udds.csv", &csv).unwrap(), None).unwrap();
     assert_eq!(d.verdict, "rolling_resistance", "{}", d.verdict_reason);
     assert!(!d.verdict_ties.contains(&"headwind".to_string()), "UDDS ties {:?}", d.verdict_ties);
-    assert!(d.verdict_hint.is_none(), "{:?}", d.verdict_hint);
+    assert!(!d.verdict_hint_way_back, "{:?}", d.verdict_hint);
+    assert_eq!(d.verdict_hint.is_some(), !d.verdict_ties.is_empty(), "{:?} with ties {:?}", d.verdict_hint, d.verdict_ties);
 }
 
 /// What the tie's hint promises: the same steady road driven back. Tyres

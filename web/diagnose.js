@@ -361,7 +361,7 @@ export class DiagnosisView {
     else if (d.verdict === 'unexplained') words = 'no candidate effect explains the gap well enough.';
     else words = `${EFFECT_WORDS[d.verdict] || 'an effect the model does not include'}${others.length ? `, together with ${others.join(', ')}` : ''}.`;
     const ties = d.verdict_ties || [];
-    if (ties.length) words += ` This trip cannot tell it apart from ${ties.join(' or ')}; ${d.verdict_hint ? `${d.verdict_hint}.` : 'a trip with more varied speeds and stops would help.'}`;
+    if (ties.length) words += ` This trip cannot tell it apart from ${ties.join(' or ')}; ${d.verdict_hint || ''}.`;
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
     return el('div', { class: cls },
       el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),

@@ -471,7 +471,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
     if let Some(h) = &d.verdict_hint {
-        say!("  to tell them apart: {h} (--validate FILE --way-back)");
+        say!("  to tell them apart: {h}{}", if d.verdict_hint_way_back { " (--validate FILE --way-back)" } else { "" });
     }
     if !d.verdict_params.is_empty() {
         say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {:.3}±{:.3} {}", p.name, p.magnitude, p.uncertainty, p.unit)).collect::<Vec<_>>().join(", "));

@@ -277,9 +277,11 @@ pub struct Diagnosis {
     /// verdict's model: this trip cannot tell them apart from it (e.g.
     /// rolling resistance and headwind at one steady speed).
     pub verdict_ties: Vec<String>,
-    /// What kind of trip would tell the verdict from its ties, where one
-    /// can (`tie_hint`).
+    /// What kind of trip would tell the verdict from its ties, when it has
+    /// any (`tie_hint`).
     pub verdict_hint: Option<String>,
+    /// The hint is the same road driven back (`--validate FILE --way-back`).
+    pub verdict_hint_way_back: bool,
     /// The noise band the gap was judged against, ±%.
     pub noise_band_pct: f64,
     #[serde(rename = "where")]
@@ -498,19 +500,55 @@ fn named_effects(verdict: &str, ties: &[String]) -> Vec<EffectKind> {
     std::iter::once(verdict).chain(ties.iter().map(String::as_str)).filter_map(EffectKind::from_name).collect()
 }
 
-/// What would tell the chosen effect from its ties, when a trip of another
-/// kind can: a headwind against extra rolling resistance or aero drag on
-/// steady driving, each nearly a constant extra force there (and the
-/// elevation's drift, as slow as what separates them, hides the
-/// difference, docs/diagnosis.md). Wind turns with the direction of travel,
-/// tyres and drag do not.
-pub fn tie_hint(verdict: &str, ties: &[String]) -> Option<&'static str> {
+/// What kind of trip would tell the verdict from its ties, and whether it
+/// is the same road driven back (`--validate FILE --way-back`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TieHint {
+    pub text: &'static str,
+    pub way_back: bool,
+}
+
+/// What would tell the chosen effect from its ties (None without ties).
+/// Each tie is two effects whose signatures this trip cannot separate; what
+/// separates them is physics of another kind of driving:
+/// - a headwind against extra rolling resistance or aero drag on steady
+///   driving, each nearly a constant extra force there (and the elevation's
+///   drift, as slow as what separates them, hides the difference,
+///   docs/diagnosis.md): wind turns with the direction of travel, tyres and
+///   drag do not;
+/// - rolling resistance against aero drag: a force the same at every speed
+///   against one growing with its square (Eq 3-1's terms);
+/// - mass against the rest: a payload costs energy only while accelerating
+///   and climbing (Eq 3-1's inertial and grade terms), and returns part of
+///   it downhill and under braking;
+/// - an accessory load against the rest: it draws per second, at a
+///   standstill too, not per metre;
+/// - otherwise (driveline, motor, regen, battery, cold start, fuel
+///   cut-off against each other): a trip with other speeds, loads and stops.
+pub fn tie_hint(verdict: &str, ties: &[String]) -> Option<TieHint> {
+    if ties.is_empty() {
+        return None;
+    }
     let named = named_effects(verdict, ties);
-    let wind = named.contains(&EffectKind::Headwind);
-    let car = named.contains(&EffectKind::RollingResistance) || named.contains(&EffectKind::AeroDrag);
-    (wind && car).then_some(
-        "a log of the same road driven the other way, given as the second trip and marked as the way back, tells them apart: tyres and drag are the same on both, but a headwind becomes a tailwind there, and the two trips fitted together then name the one that fits both",
-    )
+    let has = |e: EffectKind| named.contains(&e);
+    let (wind, tyres, drag) = (has(EffectKind::Headwind), has(EffectKind::RollingResistance), has(EffectKind::AeroDrag));
+    let hint = |text: &'static str| Some(TieHint { text, way_back: false });
+    if wind && (tyres || drag) {
+        return Some(TieHint {
+            text: "a log of the same road driven the other way, given as the second trip and marked as the way back, tells them apart: tyres and drag are the same on both, but a headwind becomes a tailwind there, and the two trips fitted together then name the one that fits both",
+            way_back: true,
+        });
+    }
+    if tyres && drag {
+        return hint("a trip at other speeds tells them apart (town and motorway in one log): rolling resistance is the same force at every speed, aero drag grows with the square of the speed");
+    }
+    if has(EffectKind::Mass) {
+        return hint("a trip with more starts, hard accelerations or climbs tells them apart: a payload costs energy only while the car speeds up or climbs, and gives part of it back under braking and downhill");
+    }
+    if has(EffectKind::AccessoryPower) {
+        return hint("a trip with long stops or a slower pace tells them apart: an accessory load draws per second, at a standstill too, not per metre driven");
+    }
+    hint("a trip with more varied speeds, loads and stops would tell them apart")
 }
 
 pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> {
@@ -958,7 +996,7 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
     if let Some(n) = &adj.drift {
         notes.push(format!("fits are whitened for the calibration's drifting window error ({:.1} kJ, correlation time {:.0} s; e.g. the elevation's)", n.drift_j / 1000.0, n.tau_s));
     }
-    let verdict_hint = tie_hint(&verdict.0, &verdict.3).map(str::to_string);
+    let hint = tie_hint(&verdict.0, &verdict.3);
     Ok(Diagnosis {
         trip: data.name.clone(),
         vehicle: adj.vehicle.id.clone(),
@@ -975,7 +1013,8 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         verdict_params,
         verdict_reason: verdict.2,
         verdict_ties: verdict.3,
-        verdict_hint,
+        verdict_hint: hint.map(|h| h.text.to_string()),
+        verdict_hint_way_back: hint.is_some_and(|h| h.way_back),
         noise_band_pct: sel.band_pct,
         where_,
         effects: reports,
@@ -987,4 +1026,35 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         shaft: split.map(|s| s.0),
         notes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hint(verdict: &str, ties: &[&str]) -> Option<TieHint> {
+        tie_hint(verdict, &ties.iter().map(|s| s.to_string()).collect::<Vec<_>>())
+    }
+
+    /// Every tie gets the kind of trip that separates its effects, and only
+    /// a wind against the car's own road load is sent to the way back.
+    #[test]
+    fn each_tie_names_the_trip_that_separates_it() {
+        assert_eq!(hint("rolling_resistance", &[]), None);
+        assert_eq!(hint("none", &[]), None);
+        for (v, t) in [("headwind", "rolling_resistance"), ("aero_drag", "headwind"), ("headwind", "aero_drag")] {
+            let h = hint(v, &[t]).unwrap();
+            assert!(h.way_back && h.text.contains("driven the other way"), "{v}/{t}: {h:?}");
+        }
+        let h = hint("rolling_resistance", &["aero_drag"]).unwrap();
+        assert!(!h.way_back && h.text.contains("square of the speed"), "{h:?}");
+        let h = hint("accessory_power", &["mass"]).unwrap();
+        assert!(!h.way_back && h.text.contains("accelerations"), "{h:?}");
+        let h = hint("driveline_loss", &["accessory_power"]).unwrap();
+        assert!(!h.way_back && h.text.contains("standstill"), "{h:?}");
+        let h = hint("regen_fraction", &["motor_efficiency"]).unwrap();
+        assert!(!h.way_back && h.text.contains("varied speeds"), "{h:?}");
+        // A pair verdict's ties: the wind is found among all of them.
+        assert!(hint("rolling_resistance", &["driveline_loss", "headwind"]).unwrap().way_back);
+    }
 }
