@@ -459,9 +459,47 @@ pub fn join_trips(files: &[(&str, &[u8])]) -> Result<String> {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DiagnoseResponse {
     /// A trip log: the diagnosis and the trip as a link carries it.
-    Trip { diagnosis: Box<crate::diagnosis::Diagnosis>, compact: CompactTrip },
+    Trip {
+        diagnosis: Box<crate::diagnosis::Diagnosis>,
+        compact: CompactTrip,
+        #[serde(flatten)]
+        others: OtherCompacts,
+    },
     /// A component measurement (`route,quantity,measured`).
-    Table { diagnosis: Box<crate::diagnosis::table::TableDiagnosis> },
+    Table {
+        diagnosis: Box<crate::diagnosis::table::TableDiagnosis>,
+        #[serde(flatten)]
+        others: OtherCompacts,
+    },
+}
+
+/// The calibration and validation trips as a link carries them, made with
+/// the diagnosis (so the page need not run the model on them again), or why
+/// one could not be made.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct OtherCompacts {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibrate_compact: Option<CompactTrip>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub validate_compact: Option<CompactTrip>,
+    /// A trip whose 1 Hz copy could not be made: (slot, message).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub compact_errors: Vec<(String, String)>,
+}
+
+impl OtherCompacts {
+    fn new(v: &Vehicle, calibrate: Option<&crate::io::measured::MeasuredTrip>, validate: Option<&crate::io::measured::MeasuredTrip>) -> OtherCompacts {
+        let mut o = OtherCompacts::default();
+        for (slot, trip) in [("calibrate", calibrate), ("validate", validate)] {
+            let Some(trip) = trip else { continue };
+            match CompactTrip::from_trip(trip, v) {
+                Ok(c) if slot == "calibrate" => o.calibrate_compact = Some(c),
+                Ok(c) => o.validate_compact = Some(c),
+                Err(e) => o.compact_errors.push((slot.to_string(), e.to_string())),
+            }
+        }
+        o
+    }
 }
 
 /// A route a component table names, from the files given with the request.
@@ -482,32 +520,71 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
     let v = Vehicle::from_spec(&req.vehicle)?;
     let mut adj = Adjusted::new(&v);
     let mut calibration = None;
-    if let Some(bytes) = calibrate {
-        let name = req.calibrate_file.as_deref().unwrap_or("calibration trip");
-        let (a, c) = diagnosis::calibrate(&v, &m::parse_bytes(name, bytes)?)?;
+    let cal_trip = match calibrate {
+        Some(bytes) => Some(m::parse_bytes(req.calibrate_file.as_deref().unwrap_or("calibration trip"), bytes)?),
+        None => None,
+    };
+    if let Some(t) = &cal_trip {
+        let (a, c) = diagnosis::calibrate(&v, t)?;
         adj = a;
         calibration = Some(c);
     }
+    let other = validate.map(|b| m::parse_bytes(req.validate_file.as_deref().unwrap_or("validation trip"), b));
     let (text, _) = m::text_from_bytes(measured);
     if table::looks_like_table(&text) {
+        // A component table does not use the validation trip (a broken one
+        // is no error here); the link still carries it when it can.
+        let mut others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref().and_then(|r| r.as_ref().ok()));
+        if let Some(Err(e)) = &other {
+            others.compact_errors.push(("validate".into(), e.to_string()));
+        }
         let (routes, rows) = table::parse_table(&req.measured_file, &text, &mut |n| given_route(&req.routes, n))?;
         let data = table::TableData::new(&req.measured_file, &adj.vehicle, routes, rows)?;
-        return Ok(DiagnoseResponse::Table { diagnosis: Box::new(table::diagnose_table(&req.measured_file, &adj, &data)) });
+        return Ok(DiagnoseResponse::Table { diagnosis: Box::new(table::diagnose_table(&req.measured_file, &adj, &data)), others });
     }
     let trip = m::parse_bytes(&req.measured_file, measured)?;
-    let other = match validate {
-        Some(b) => Some(m::parse_bytes(req.validate_file.as_deref().unwrap_or("validation trip"), b)?),
-        None => None,
-    };
+    let other = other.transpose()?;
+    let others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref());
     let mut d = diagnosis::diagnose_with(&adj, &trip, other.as_ref(), req.validate_way_back)?;
     d.calibration = calibration;
     let compact = CompactTrip::from_trip(&trip, &v)?;
-    Ok(DiagnoseResponse::Trip { diagnosis: Box::new(d), compact })
+    Ok(DiagnoseResponse::Trip { diagnosis: Box::new(d), compact, others })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The calibration and validation trips' 1 Hz copies come with the
+    /// diagnosis (the page puts them in the share link without running the
+    /// model on them again), as the measured trip's does; a component table
+    /// ignores a broken validation trip and says why it has no copy.
+    #[test]
+    fn the_other_trips_compact_copies_come_with_the_diagnosis() {
+        use crate::synth::{self, Injection, Noise, SynthCar};
+        let spec = crate::presets::preset("i3-2014").unwrap();
+        let car = SynthCar::from_spec(&spec).unwrap();
+        let target = crate::diagnosis::check::targets(true).into_iter().next().unwrap();
+        let trip = |seed| synth::generate(&car, &target, Injection::None, Noise { level: 1.0 }, seed).csv;
+        let (measured, cal, val) = (trip(1), trip(2), trip(3));
+        let req = DiagnoseRequest { vehicle: spec.clone(), measured_file: "m.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("v.csv".into()), validate_way_back: false, routes: Vec::new() };
+        let DiagnoseResponse::Trip { compact, others, .. } = diagnose(&req, measured.as_bytes(), Some(cal.as_bytes()), Some(val.as_bytes())).unwrap() else { panic!("a trip") };
+        let (c, v) = (others.calibrate_compact.unwrap(), others.validate_compact.unwrap());
+        assert!(others.compact_errors.is_empty());
+        assert_eq!(c.speed_cmps.len(), compact.speed_cmps.len(), "same route, same length");
+        assert_ne!(c.battery_dw, compact.battery_dw, "each trip's own measurement");
+        assert_ne!(v.battery_dw, c.battery_dw);
+        // Each copy reads back as a trip of the same energy (to 0.1 %).
+        for (k, text) in [(&c, &cal), (&v, &val)] {
+            let e = |t: &crate::io::measured::MeasuredTrip| t.battery_power_w.as_ref().unwrap().iter().zip(t.time_s.windows(2)).map(|(p, w)| p * (w[1] - w[0])).sum::<f64>();
+            let (a, b) = (e(&crate::io::measured::parse("copy.csv", &k.to_csv().unwrap()).unwrap()), e(&crate::io::measured::parse("orig.csv", text).unwrap()));
+            assert!((a - b).abs() < 1e-3 * b.abs(), "{a} vs {b}");
+        }
+        // Without the other trips, no copies.
+        let alone = DiagnoseRequest { calibrate_file: None, validate_file: None, ..req };
+        let DiagnoseResponse::Trip { others, .. } = diagnose(&alone, measured.as_bytes(), None, None).unwrap() else { panic!("a trip") };
+        assert!(others.calibrate_compact.is_none() && others.validate_compact.is_none());
+    }
 
     #[test]
     fn joined_trips_come_back_as_one_csv_text_and_bad_files_are_named() {

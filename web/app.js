@@ -68,8 +68,63 @@ async function recreate() {
 }
 
 // The on-demand module (the diagnosis view and GPX import), loaded when the
-// page first needs it (the route comparison's first load stays small);
-// re-created after a trap.
+// page first needs it (the route comparison's first load stays small), in a
+// worker (web/diagnose-worker.js: a diagnosis takes seconds, the page stays
+// responsive); re-created after a trap. Without workers, in the page.
+const RESTARTED = (msg) => `The diagnosis and GPX module stopped with an internal error (${msg}). It has been restarted; your trips, routes and vehicle are kept.`;
+let worker = null;
+let callId = 0;
+const pending = new Map(); // id -> {name, args, ok, fail}
+function startWorker() {
+  worker = new Worker(new URL('./diagnose-worker.js', import.meta.url), { type: 'module' });
+  worker.onmessage = ({ data }) => {
+    const p = pending.get(data.id);
+    if (!p) return;
+    pending.delete(data.id);
+    if ('ok' in data) { p.ok(data.ok); return; }
+    if (data.trap) {
+      // The module's state is lost: a fresh worker, and the calls queued behind this one fail alike.
+      worker.terminate();
+      worker = null;
+      for (const q of pending.values()) q.fail(new Error(RESTARTED(data.error)));
+      pending.clear();
+      p.fail(new Error(RESTARTED(data.error)));
+      return;
+    }
+    p.fail(new Error(data.error));
+  };
+  worker.onerror = (e) => {
+    e.preventDefault();
+    const msg = `The diagnosis module could not be loaded (${e.message || 'the worker failed to start'}).`;
+    worker?.terminate();
+    worker = null;
+    for (const q of pending.values()) q.fail(new Error(msg));
+    pending.clear();
+  };
+}
+function post(id, p) {
+  if (!worker) startWorker();
+  worker.postMessage({ id, name: p.name, args: p.args });
+}
+/**
+ * Stops a running diagnosis (a newer run replaces it): the worker is
+ * replaced, its pending diagnoses fail with `superseded` set, and any other
+ * call waiting in it is sent again to the new one.
+ */
+function cancelDiagnosis() {
+  if (!worker || ![...pending.values()].some((p) => p.name === 'diagnose')) return;
+  worker.terminate();
+  worker = null;
+  for (const [id, p] of [...pending]) {
+    if (p.name === 'diagnose') {
+      pending.delete(id);
+      p.fail(Object.assign(new Error('superseded by a newer diagnosis'), { superseded: true }));
+    } else {
+      post(id, p);
+    }
+  }
+}
+
 let diag = null;
 let diagLoading = null;
 function loadDiagnosis(fresh) {
@@ -82,6 +137,14 @@ function loadDiagnosis(fresh) {
   return diagLoading;
 }
 async function callDiagnosis(name, ...args) {
+  if (typeof Worker !== 'undefined') {
+    return new Promise((ok, fail) => {
+      const id = ++callId;
+      const p = { name, args, ok, fail };
+      pending.set(id, p);
+      post(id, p);
+    });
+  }
   if (!diag) await (diagLoading || loadDiagnosis(false));
   return guarded(diag, name, args, () => { diag = null; loadDiagnosis(true); }, 'The diagnosis and GPX module', 'your trips, routes and vehicle');
 }
@@ -437,6 +500,7 @@ const editor = new Editor($('#editor-panel'), {
 const diagView = new DiagnosisView({
   call: (name, ...args) => call(name, ...args),
   callDiagnosis: (name, ...args) => callDiagnosis(name, ...args),
+  cancelDiagnosis: () => cancelDiagnosis(),
   spec: () => spec,
   vehicleName: () => (spec ? spec.name : ''),
   showError, clearError,

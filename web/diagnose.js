@@ -190,6 +190,7 @@ export class DiagnosisView {
     this.d.clearError();
     const next = { ...this.inputs, [slot]: null };
     if (slot === 'measured' || !next.measured) {
+      if (this.busy) this.d.cancelDiagnosis();
       this.seq++;
       this.setBusy(false);
       this.inputs = next;
@@ -204,6 +205,7 @@ export class DiagnosisView {
 
   /** Opens a diagnosis from a link or localStorage (`shared` as share.js decodes it); never throws. */
   async load(shared, source, what) {
+    if (this.busy) this.d.cancelDiagnosis();
     this.seq++;
     this.setBusy(false);
     this.result = null; this.failure = null; this.compactNotes = [];
@@ -245,6 +247,8 @@ export class DiagnosisView {
    * an upload that fails leaves the previous inputs and diagnosis as they were.
    */
   async run(next, source, { keepOnError = false, what = null } = {}) {
+    // A run still going is for inputs no longer wanted: stop it (the model runs in a worker).
+    if (this.busy) this.d.cancelDiagnosis();
     const seq = ++this.seq;
     const vehicle = this.d.spec();
     this.setBusy(true, next.measured.file);
@@ -264,16 +268,10 @@ export class DiagnosisView {
       res = await this.d.callDiagnosis('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
       for (const k of slots) if (next[k]?.fixedCompact) compacts[k] = next[k].fixedCompact;
       if (!compacts.measured && res.kind === 'trip') compacts.measured = res.compact;
-      // The model gives the compact copy only of the measured trip: diagnose the
-      // calibration / validation trips alone to get theirs (for the share link).
-      for (const slot of ['calibrate', 'validate']) {
-        if (!next[slot] || compacts[slot]) continue;
-        try {
-          const alone = await this.d.callDiagnosis('diagnose', { vehicle, measured_file: next[slot].file }, next[slot].bytes);
-          if (alone.kind === 'trip') compacts[slot] = alone.compact;
-        } catch (e) {
-          notes.push(`The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${e.message}).`);
-        }
+      // The model makes the calibration and validation trips' compact copies (for the share link) with the diagnosis.
+      for (const slot of ['calibrate', 'validate']) if (next[slot] && !compacts[slot]) compacts[slot] = res[`${slot}_compact`] || null;
+      for (const [slot, msg] of res.compact_errors || []) {
+        if (next[slot] && !compacts[slot]) notes.push(`The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${msg}).`);
       }
       if (res.kind === 'table' && next.validate) notes.push('A component table is diagnosed on its own rows: the validation trip is not used.');
     } catch (e) {

@@ -1037,6 +1037,26 @@ test('every file of the bad-input corpus is refused in the page with its message
   await ctx.close();
 });
 
+test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', STEADY_TYRES);
+  await page.waitForSelector('[data-testid=diagnosis][data-state=busy]');
+  // Another trip before that one is done: the first run is stopped, not waited for.
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.match(await page.textContent('#diag-measured-name'), /i3-udds-heater-2500w\.csv/);
+  assert.equal(await verdictName(page), 'accessory_power');
+  assert.equal(await errorText(page), '', 'the replaced run leaves no message');
+  assert.ok(page.workers().some((w) => w.url().endsWith('/diagnose-worker.js')), `the model runs in a worker (${page.workers().map((w) => w.url())})`);
+  // The share link still carries the calibration trip (its 1 Hz copy now comes with the diagnosis).
+  assert.match(await page.textContent('[data-testid=diag-link-info]'), /and the calibration trip, as 1 Hz copies too/);
+  await ctx.close();
+});
+
 test('a trap inside either model module becomes a message, the module is re-created and the page keeps working', async () => {
   const ctx = await context();
   const page = await open(ctx, '?selftest');
