@@ -557,8 +557,7 @@ mod tests {
 
     /// The calibration and validation trips' 1 Hz copies come with the
     /// diagnosis (the page puts them in the share link without running the
-    /// model on them again), as the measured trip's does; a component table
-    /// ignores a broken validation trip and says why it has no copy.
+    /// model on them again), as the measured trip's does.
     #[test]
     fn the_other_trips_compact_copies_come_with_the_diagnosis() {
         use crate::synth::{self, Injection, Noise, SynthCar};

@@ -42,6 +42,10 @@ let recreating = null;
  * Error with the module's last panic message, after `restart()` has begun
  * re-creating the module; `what` names it and `kept` says what survives.
  */
+function restarted(what, msg, kept) {
+  return `${what} stopped with an internal error (${msg}). It has been restarted; ${kept} are kept.`;
+}
+
 function guarded(mod, name, args, restart, what, kept) {
   try {
     return mod[name](...args);
@@ -50,7 +54,7 @@ function guarded(mod, name, args, restart, what, kept) {
       let msg = e.message;
       try { msg = mod.last_panic() || msg; } catch { /* the module is gone */ }
       restart();
-      throw new Error(`${what} stopped with an internal error (${msg}). It has been restarted; ${kept} are kept.`);
+      throw new Error(restarted(what, msg, kept));
     }
     throw e instanceof Error ? e : new Error(String(e));
   }
@@ -71,7 +75,7 @@ async function recreate() {
 // page first needs it (the route comparison's first load stays small), in a
 // worker (web/diagnose-worker.js: a diagnosis takes seconds, the page stays
 // responsive); re-created after a trap. Without workers, in the page.
-const RESTARTED = (msg) => `The diagnosis and GPX module stopped with an internal error (${msg}). It has been restarted; your trips, routes and vehicle are kept.`;
+const RESTARTED = (msg) => restarted('The diagnosis and GPX module', msg, 'your trips, routes and vehicle');
 let worker = null;
 let callId = 0;
 const pending = new Map(); // id -> {name, args, ok, fail}
@@ -108,8 +112,9 @@ function post(id, p) {
 }
 /**
  * Stops a running diagnosis (a newer run replaces it): the worker is
- * replaced, its pending diagnoses fail with `superseded` set, and any other
- * call waiting in it is sent again to the new one.
+ * replaced, its pending diagnoses fail (their run has already been
+ * superseded and ignores it), and any other call waiting in it is sent
+ * again to the new one.
  */
 function cancelDiagnosis() {
   if (!worker || ![...pending.values()].some((p) => p.name === 'diagnose')) return;
@@ -118,7 +123,7 @@ function cancelDiagnosis() {
   for (const [id, p] of [...pending]) {
     if (p.name === 'diagnose') {
       pending.delete(id);
-      p.fail(Object.assign(new Error('superseded by a newer diagnosis'), { superseded: true }));
+      p.fail(new Error('superseded by a newer diagnosis'));
     } else {
       post(id, p);
     }
