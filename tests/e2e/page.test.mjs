@@ -1053,6 +1053,8 @@ test('the diagnosis runs in a worker, and a newer upload replaces one still runn
   assert.equal(await errorText(page), '', 'the replaced run leaves no message');
   assert.ok(page.workers().some((w) => w.url().endsWith('/diagnose-worker.js')), `the model runs in a worker (${page.workers().map((w) => w.url())})`);
   // The share link still carries the calibration trip (its 1 Hz copy now comes with the diagnosis).
+  // (The link is made after the result is drawn: wait for its line.)
+  await page.waitForFunction(() => /carries/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /and the calibration trip, as 1 Hz copies too/);
   await ctx.close();
 });
