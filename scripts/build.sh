@@ -11,15 +11,17 @@ ensure_node_modules
 # Two modules: the route comparison (loaded with the page) and the diagnosis
 # view (loaded when that view is first opened), so the first load stays small.
 cargo build --profile wasm --lib --target wasm32-unknown-unknown
-cargo build --profile wasm --lib --target wasm32-unknown-unknown --features diagnose-module --target-dir target/wasm-diagnose
+# The diagnosis module is built for speed, the route module for size (see the
+# profiles in Cargo.toml and docs/performance.md).
+cargo build --profile wasm-diagnose --lib --target wasm32-unknown-unknown --features diagnose-module --target-dir target/wasm-diagnose
 rm -rf dist
 mkdir -p dist/pkg dist/pkg-diagnose
 wasm-bindgen --target web --no-typescript --out-dir dist/pkg target/wasm32-unknown-unknown/wasm/ecoroute.wasm
-wasm-bindgen --target web --no-typescript --out-dir dist/pkg-diagnose target/wasm-diagnose/wasm32-unknown-unknown/wasm/ecoroute.wasm
+wasm-bindgen --target web --no-typescript --out-dir dist/pkg-diagnose target/wasm-diagnose/wasm32-unknown-unknown/wasm-diagnose/ecoroute.wasm
 # npm's binaryen, never Debian's (v108 writes wasm that fails to load).
-for m in dist/pkg/ecoroute_bg.wasm dist/pkg-diagnose/ecoroute_bg.wasm; do
-  node_modules/.bin/wasm-opt -Oz --converge --strip-debug --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals "$m" -o "$m"
-done
+wasm_features="--strip-debug --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals"
+node_modules/.bin/wasm-opt -Oz --converge $wasm_features dist/pkg/ecoroute_bg.wasm -o dist/pkg/ecoroute_bg.wasm
+node_modules/.bin/wasm-opt -O3 $wasm_features dist/pkg-diagnose/ecoroute_bg.wasm -o dist/pkg-diagnose/ecoroute_bg.wasm
 cp -r web/. dist/
 # The bundled routes the page offers (listed in web/routes/index.json) come
 # from routes/, the one copy in the repository.
