@@ -585,6 +585,39 @@ mod tests {
         assert!(others.calibrate_compact.is_none() && others.validate_compact.is_none());
     }
 
+    /// A component table does not use the validation trip, so a broken one
+    /// is no error there: the table is diagnosed, the calibration trip's copy
+    /// still comes back, and the broken file's reason is given for its slot
+    /// (the page tells the user why the link cannot carry it).
+    #[test]
+    fn a_component_table_names_a_broken_validation_file_instead_of_failing() {
+        use crate::synth::{self, Injection, Noise, SynthCar};
+        let spec = crate::presets::preset("camry-2018").unwrap();
+        let car = SynthCar::from_spec(&spec).unwrap();
+        let target = crate::diagnosis::check::targets(true).into_iter().next().unwrap();
+        let cal = synth::generate(&car, &target, Injection::None, Noise { level: 1.0 }, 2).csv;
+        let table = "route,quantity,measured_l_per_100km\nhwfet.csv,fuel_l_per_100km,6.0\nudds.csv,fuel_l_per_100km,8.5\n";
+        let routes = vec![
+            NamedText { name: "hwfet.csv".into(), text: include_str!("../routes/cycles/hwfet.csv").into() },
+            NamedText { name: "udds.csv".into(), text: include_str!("../routes/cycles/udds.csv").into() },
+        ];
+        let broken = "time_s,speed_mps,fuel_rate_gps\n0,0,0.2\n1,oops,0.3\n";
+        let req = DiagnoseRequest { vehicle: spec, measured_file: "table.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("broken.csv".into()), validate_way_back: false, routes };
+        let r = diagnose(&req, table.as_bytes(), Some(cal.as_bytes()), Some(broken.as_bytes())).unwrap();
+        let DiagnoseResponse::Table { diagnosis, others } = r else { panic!("a table") };
+        assert_eq!(diagnosis.rows.len(), 2);
+        assert!(others.calibrate_compact.is_some(), "the calibration trip's copy is made");
+        assert!(others.validate_compact.is_none());
+        assert_eq!(others.compact_errors.len(), 1, "{:?}", others.compact_errors);
+        let (slot, why) = &others.compact_errors[0];
+        assert_eq!(slot, "validate");
+        assert!(why.contains("broken.csv") && why.contains("line 3"), "names the file and the line: {why}");
+        // The same broken file with a trip log is an error, naming it.
+        let trip = synth::generate(&car, &target, Injection::None, Noise { level: 1.0 }, 1).csv;
+        let e = diagnose(&req, trip.as_bytes(), Some(cal.as_bytes()), Some(broken.as_bytes())).unwrap_err().to_string();
+        assert!(e.contains("broken.csv"), "{e}");
+    }
+
     #[test]
     fn joined_trips_come_back_as_one_csv_text_and_bad_files_are_named() {
         let a = "# name: a\ntime_s,speed_mps,battery_power_kw\n0,0,1\n1,2,3\n";

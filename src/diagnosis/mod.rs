@@ -555,6 +555,10 @@ pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> 
     let m = obs.measured();
     let m_sum: f64 = m.iter().sum();
     let n = m.len().max(1) as f64;
+    // The gap before, over the same samples as the gap after: all of them.
+    // (For one trip this is `sel.gap_before_pct`; for several fitted
+    // together that is the gap of the one furthest outside its band.)
+    let before = gap_pct(m_sum, sel.baseline.full_sim.iter().sum());
     sel.ranked
         .iter()
         .map(|c| {
@@ -569,7 +573,7 @@ pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> 
                 magnitude: params[0].magnitude,
                 unit: params[0].unit.clone(),
                 uncertainty: params[0].uncertainty,
-                explained_pct: if sel.gap_before_pct.abs() > 1e-9 { 100.0 * (sel.gap_before_pct - after) / sel.gap_before_pct } else { 0.0 },
+                explained_pct: if before.abs() > 1e-9 { 100.0 * (before - after) / before } else { 0.0 },
                 heldout_gap_after_pct: after,
                 fit_improvement_pct: 100.0 * (1.0 - c.cv_sse / sel.baseline.cv_sse.max(1e-300)),
                 cv_rmse_kj: (c.cv_sse / n).sqrt() / 1000.0,

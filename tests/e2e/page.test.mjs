@@ -1039,23 +1039,69 @@ test('every file of the bad-input corpus is refused in the page with its message
 
 test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
   const ctx = await context();
+  // Count the workers the page stops (it stops one only while a diagnosis is
+  // pending in it), and hold the first diagnosis 3 s before it reaches its
+  // worker, so that it is surely still running when the second trip comes.
+  await ctx.addInitScript(() => {
+    const stop = Worker.prototype.terminate;
+    const send = Worker.prototype.postMessage;
+    let held = false;
+    window.__terminated = 0;
+    Worker.prototype.terminate = function () { window.__terminated++; return stop.call(this); };
+    Worker.prototype.postMessage = function (m, ...rest) {
+      if (!held && m && m.name === 'diagnose') {
+        held = true;
+        window.__held = true;
+        setTimeout(() => send.call(this, m, ...rest), 3000);
+        return;
+      }
+      return send.call(this, m, ...rest);
+    };
+  });
   const page = await open(ctx);
   await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
   await page.click('[data-testid=tab-diagnose]');
   await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
   await page.setInputFiles('[data-testid=measured-upload]', STEADY_TYRES);
   await page.waitForSelector('[data-testid=diagnosis][data-state=busy]');
+  await page.waitForFunction(() => window.__held === true); // the first diagnosis is on its way to the worker
   // Another trip before that one is done: the first run is stopped, not waited for.
   await page.setInputFiles('[data-testid=measured-upload]', TRIP);
   await diagDone(page);
   assert.match(await page.textContent('#diag-measured-name'), /i3-udds-heater-2500w\.csv/);
   assert.equal(await verdictName(page), 'accessory_power');
   assert.equal(await errorText(page), '', 'the replaced run leaves no message');
+  assert.equal(await page.evaluate(() => window.__terminated), 1, 'the first run was still busy in its worker and that worker was stopped');
   assert.ok(page.workers().some((w) => w.url().endsWith('/diagnose-worker.js')), `the model runs in a worker (${page.workers().map((w) => w.url())})`);
   // The share link still carries the calibration trip (its 1 Hz copy now comes with the diagnosis).
   // (The link is made after the result is drawn: wait for its line.)
   await page.waitForFunction(() => /carries/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /and the calibration trip, as 1 Hz copies too/);
+  await ctx.close();
+});
+
+test('without Web Workers the diagnosis runs in the page, and a trap there restarts its module too', async () => {
+  const ctx = await context();
+  await ctx.addInitScript(() => { delete window.Worker; });
+  const page = await open(ctx, '?selftest');
+  assert.equal(await page.evaluate(() => typeof Worker), 'undefined');
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.equal(await verdictName(page), 'accessory_power');
+  assert.equal(await errorText(page), '');
+  assert.equal(page.workers().length, 0, 'no worker');
+  await page.evaluate(() => window.ecorouteSelfTest.panicDiagnosis());
+  await page.waitForFunction(() => /restarted/.test(document.querySelector('[data-testid=error]').textContent));
+  await page.click('[data-testid=error] button');
+  // The re-created module diagnoses again (the old result's verdict is marked, so the new one is told from it).
+  await page.$eval('#diagnosis [data-testid=verdict]', (v) => v.setAttribute('data-stale', '1'));
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await page.waitForSelector('[data-testid=diagnosis][data-state=done] [data-testid=verdict]:not([data-stale])');
+  assert.equal(await verdictName(page), 'accessory_power');
+  assert.equal(await errorText(page), '');
   await ctx.close();
 });
 
