@@ -460,6 +460,16 @@ const wattMagnitudes = async (page) => [...(await page.textContent('[data-testid
 /** The watts of `accessory_power` in a verdict's "Fitted:" text. */
 const fittedWatts = (text) => number(text.match(/accessory_power (-?[\d,]+(?:\.\d+)?)/)[1]);
 
+/** The i3's heater trip calibrated on its HWFET drive, in the diagnosis view: a heater found. */
+async function diagnoseHeaterTrip(page) {
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await diagDone(page);
+  assert.equal(await verdictName(page), 'accessory_power');
+}
+
 async function diagnoseUpload(page, vehicle, file, calibration) {
   await page.selectOption('[data-testid=vehicle-select]', vehicle);
   await page.click('[data-testid=tab-diagnose]');
@@ -1085,12 +1095,7 @@ test('without Web Workers the diagnosis runs in the page, and a trap there resta
   await ctx.addInitScript(() => { delete window.Worker; });
   const page = await open(ctx, '?selftest');
   assert.equal(await page.evaluate(() => typeof Worker), 'undefined');
-  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
-  await page.click('[data-testid=tab-diagnose]');
-  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
-  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
-  await diagDone(page);
-  assert.equal(await verdictName(page), 'accessory_power');
+  await diagnoseHeaterTrip(page);
   assert.equal(await errorText(page), '');
   assert.equal(page.workers().length, 0, 'no worker');
   await page.evaluate(() => window.ecorouteSelfTest.panicDiagnosis());
@@ -1153,12 +1158,7 @@ test('offline: after one visit the page ranks and diagnoses with the server gone
   await page.waitForSelector('[data-testid=ranking] > *');
   assert.deepEqual(await names(page), routes, 'the same comparison, offline');
   // The diagnosis module comes from the cache too.
-  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
-  await page.click('[data-testid=tab-diagnose]');
-  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
-  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
-  await diagDone(page);
-  assert.equal(await verdictName(page), 'accessory_power');
+  await diagnoseHeaterTrip(page);
   await ctx.close();
 });
 
