@@ -506,6 +506,7 @@ const diagView = new DiagnosisView({
   call: (name, ...args) => call(name, ...args),
   callDiagnosis: (name, ...args) => callDiagnosis(name, ...args),
   cancelDiagnosis: () => cancelDiagnosis(),
+  canStop: () => typeof Worker !== 'undefined',
   spec: () => spec,
   vehicleName: () => (spec ? spec.name : ''),
   showError, clearError,

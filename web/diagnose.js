@@ -75,6 +75,8 @@ export class DiagnosisView {
     this.ranFor = null; // JSON of the vehicle of the last run
     this.seq = 0;
     this.busy = false;
+    this.running = null; // {next, source, vehicle} of the run in progress, for a stop
+    this.stopped = false; // the current inputs' diagnosis was stopped by the user
     this.linkInfo = '';
     this.wire();
     this.render();
@@ -194,7 +196,7 @@ export class DiagnosisView {
       this.seq++;
       this.setBusy(false);
       this.inputs = next;
-      this.result = null; this.failure = null; this.compactNotes = [];
+      this.result = null; this.failure = null; this.stopped = false; this.compactNotes = [];
       this.compacts[slot] = null;
       this.render();
       this.d.persist();
@@ -208,7 +210,7 @@ export class DiagnosisView {
     if (this.busy) this.d.cancelDiagnosis();
     this.seq++;
     this.setBusy(false);
-    this.result = null; this.failure = null; this.compactNotes = [];
+    this.result = null; this.failure = null; this.stopped = false; this.compactNotes = [];
     this.compacts = { measured: null, calibrate: null, validate: null };
     this.inputs = { measured: null, calibrate: null, validate: null };
     this.source = source;
@@ -251,6 +253,7 @@ export class DiagnosisView {
     if (this.busy) this.d.cancelDiagnosis();
     const seq = ++this.seq;
     const vehicle = this.d.spec();
+    this.running = { next, source, vehicle };
     this.setBusy(true, next.measured.file);
     await paint();
     if (seq !== this.seq) return false;
@@ -262,6 +265,7 @@ export class DiagnosisView {
       const req = { vehicle, measured_file: next.measured.file };
       // A component table (`route,quantity,measured`) names drive cycles: give it the bundled ones.
       if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
+      if (seq !== this.seq) return false;
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
       if (next.validate) req.validate_file = next.validate.file;
       if (next.validate && this.wayBack) req.validate_way_back = true;
@@ -287,7 +291,7 @@ export class DiagnosisView {
       }
       // Keep the trip (and its last compact copy) so another vehicle can be tried and the link still carries it.
       for (const k of slots) compacts[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
-      Object.assign(this, { inputs: next, source, result: null, failure: msg, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
+      Object.assign(this, { inputs: next, source, result: null, failure: msg, stopped: false, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
       this.d.showError(what ? `${what}: the diagnosis could not be run: ${msg}` : msg);
       this.render();
       this.d.persist();
@@ -297,19 +301,46 @@ export class DiagnosisView {
     // What the model read decides how a link carries it: a component table as its text, a trip as its 1 Hz copy.
     if (res.kind === 'table' && next.measured.kind !== 'table') next = { ...next, measured: { ...next.measured, kind: 'table', text: new TextDecoder('utf-8').decode(next.measured.bytes) } };
     else if (res.kind === 'trip' && next.measured.kind !== 'trip') next = { ...next, measured: { ...next.measured, kind: 'trip' } };
-    Object.assign(this, { inputs: next, source, result: res, failure: null, compacts, compactNotes: notes, ranFor: JSON.stringify(vehicle) });
+    Object.assign(this, { inputs: next, source, result: res, failure: null, stopped: false, compacts, compactNotes: notes, ranFor: JSON.stringify(vehicle) });
     this.setBusy(false);
     this.render();
     this.d.persist();
     return true;
   }
 
+  /**
+   * Stops the diagnosis in progress (the user's Stop): its inputs are kept,
+   * with no result, and can be diagnosed again with one click.
+   */
+  stop() {
+    if (!this.busy || !this.running) return;
+    const { next, source, vehicle } = this.running;
+    this.d.cancelDiagnosis();
+    this.seq++;
+    this.setBusy(false);
+    const compacts = {};
+    for (const k of ['measured', 'calibrate', 'validate']) compacts[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
+    Object.assign(this, { inputs: next, source, result: null, failure: null, stopped: true, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
+    this.render();
+    // The Stop button is gone with the busy line: keep the keyboard where the next step is.
+    $('#diagnosis [data-testid=diag-again]')?.focus();
+    this.d.persist();
+  }
+
   setBusy(on, file) {
     this.busy = on;
+    if (!on) this.running = null;
     const box = $('#diagnosis');
     box.setAttribute('aria-busy', on ? 'true' : 'false');
     if (on) box.dataset.state = 'busy';
-    $('#diag-status').textContent = on ? `Diagnosing ${file} for ${this.d.vehicleName()}…` : '';
+    const status = clear($('#diag-status'));
+    if (on) {
+      status.append(`Diagnosing ${file} for ${this.d.vehicleName()}… `);
+      // Without workers the model runs on the page's own thread: nothing could take the click.
+      if (this.d.canStop()) status.append(el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-stop' }, onclick: () => this.stop() }, 'Stop'));
+    }
+    // A first trip: the box says it is coming instead of asking for one.
+    if (on && !this.inputs.measured) this.render();
     $('#diag-input-panel').classList.toggle('busy', on);
   }
 
@@ -324,9 +355,18 @@ export class DiagnosisView {
   render() {
     this.renderInputs();
     const box = clear($('#diagnosis'));
-    if (!this.busy) box.dataset.state = this.result ? 'done' : this.failure ? 'error' : 'empty';
+    if (!this.busy) box.dataset.state = this.result ? 'done' : this.stopped ? 'stopped' : this.failure ? 'error' : 'empty';
+    if (!this.inputs.measured && this.busy && this.running) {
+      add(box, el('p', { class: 'muted', text: `Diagnosing ${this.running.next.measured.file}: the result appears here.` }));
+      return;
+    }
     if (!this.inputs.measured) {
       add(box, el('p', { class: 'muted', text: 'Upload a measured trip to see where the model and the car disagree, and which unmodelled effect explains the gap. The trip is diagnosed for the vehicle selected under Vehicle.' }));
+      return;
+    }
+    if (!this.result && this.stopped) {
+      add(box, el('p', {}, el('strong', { text: 'Stopped: ' }), `the diagnosis of ${this.inputs.measured.file} was stopped before it finished. `,
+        el('button', { type: 'button', dataset: { testid: 'diag-again' }, onclick: () => this.run(this.inputs, this.source) }, 'Diagnose again')));
       return;
     }
     if (!this.result) {

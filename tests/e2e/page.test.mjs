@@ -1047,11 +1047,13 @@ test('every file of the bad-input corpus is refused in the page with its message
   await ctx.close();
 });
 
-test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
-  const ctx = await context();
-  // Count the workers the page stops (it stops one only while a diagnosis is
-  // pending in it), and hold the first diagnosis 3 s before it reaches its
-  // worker, so that it is surely still running when the second trip comes.
+/**
+ * Counts the workers the page stops (it stops one only while a diagnosis is
+ * pending in it), and holds the first diagnosis 3 s before it reaches its
+ * worker, so that it is surely still running when the test acts on it
+ * (`window.__held` says it is on its way).
+ */
+async function holdFirstDiagnosis(ctx) {
   await ctx.addInitScript(() => {
     const stop = Worker.prototype.terminate;
     const send = Worker.prototype.postMessage;
@@ -1068,6 +1070,11 @@ test('the diagnosis runs in a worker, and a newer upload replaces one still runn
       return send.call(this, m, ...rest);
     };
   });
+}
+
+test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
+  const ctx = await context();
+  await holdFirstDiagnosis(ctx);
   const page = await open(ctx);
   await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
   await page.click('[data-testid=tab-diagnose]');
@@ -1087,6 +1094,32 @@ test('the diagnosis runs in a worker, and a newer upload replaces one still runn
   // (The link is made after the result is drawn: wait for its line.)
   await page.waitForFunction(() => /carries/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /and the calibration trip, as 1 Hz copies too/);
+  await ctx.close();
+});
+
+test('a running diagnosis can be stopped: its trips are kept, and one click diagnoses them again', async () => {
+  const ctx = await context();
+  await holdFirstDiagnosis(ctx);
+  const page = await open(ctx);
+  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await page.click('[data-testid=tab-diagnose]');
+  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
+  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
+  await page.waitForFunction(() => window.__held === true);
+  await shot(page, '19-diagnosis-busy');
+  await page.click('[data-testid=diag-stop]');
+  await page.waitForSelector('[data-testid=diagnosis][data-state=stopped]');
+  assert.match(await page.textContent('[data-testid=diagnosis]'), /Stopped: the diagnosis of i3-udds-heater-2500w\.csv was stopped before it finished/);
+  await shot(page, '20-diagnosis-stopped');
+  assert.equal(await page.evaluate(() => window.__terminated), 1, 'its worker was stopped');
+  assert.equal(await errorText(page), '', 'a stop is no error');
+  assert.equal((await page.textContent('#diag-status')).trim(), '', 'no longer busy');
+  assert.match(await page.textContent('#diag-measured-name'), /i3-udds-heater-2500w\.csv/);
+  assert.match(await page.textContent('#diag-calibrate-name'), /i3-hwfet-calibration\.csv/);
+  assert.equal(await page.evaluate(() => document.activeElement?.dataset.testid), 'diag-again', 'the keyboard is on the next step');
+  await page.click('[data-testid=diag-again]');
+  await diagDone(page);
+  assert.equal(await verdictName(page), 'accessory_power');
   await ctx.close();
 });
 
