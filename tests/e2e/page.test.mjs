@@ -1072,16 +1072,22 @@ async function holdFirstDiagnosis(ctx) {
   });
 }
 
-test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
+/** A fresh page diagnosing `measured` (i3, calibrated on HWFET), its diagnosis held on its way to the worker. */
+async function heldDiagnosis(measured) {
   const ctx = await context();
   await holdFirstDiagnosis(ctx);
   const page = await open(ctx);
   await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
   await page.click('[data-testid=tab-diagnose]');
   await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
-  await page.setInputFiles('[data-testid=measured-upload]', STEADY_TYRES);
+  await page.setInputFiles('[data-testid=measured-upload]', measured);
   await page.waitForSelector('[data-testid=diagnosis][data-state=busy]');
-  await page.waitForFunction(() => window.__held === true); // the first diagnosis is on its way to the worker
+  await page.waitForFunction(() => window.__held === true);
+  return { ctx, page };
+}
+
+test('the diagnosis runs in a worker, and a newer upload replaces one still running', async () => {
+  const { ctx, page } = await heldDiagnosis(STEADY_TYRES);
   // Another trip before that one is done: the first run is stopped, not waited for.
   await page.setInputFiles('[data-testid=measured-upload]', TRIP);
   await diagDone(page);
@@ -1098,14 +1104,7 @@ test('the diagnosis runs in a worker, and a newer upload replaces one still runn
 });
 
 test('a running diagnosis can be stopped: its trips are kept, and one click diagnoses them again', async () => {
-  const ctx = await context();
-  await holdFirstDiagnosis(ctx);
-  const page = await open(ctx);
-  await page.selectOption('[data-testid=vehicle-select]', 'i3-2014');
-  await page.click('[data-testid=tab-diagnose]');
-  await page.setInputFiles('[data-testid=calibrate-upload]', CALIB);
-  await page.setInputFiles('[data-testid=measured-upload]', TRIP);
-  await page.waitForFunction(() => window.__held === true);
+  const { ctx, page } = await heldDiagnosis(TRIP);
   await shot(page, '19-diagnosis-busy');
   await page.click('[data-testid=diag-stop]');
   await page.waitForSelector('[data-testid=diagnosis][data-state=stopped]');
