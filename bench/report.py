@@ -12,6 +12,10 @@ import statistics
 import subprocess
 
 
+# The line after which docs/performance.md is written by hand (kept by a new run).
+KEEP_MARKER = "<!-- Written by hand below this line: bench/report.py keeps it. -->"
+
+
 def criterion(root):
     """{full_id: {"median_ns", "elements"}} from criterion's JSON files."""
     out = {}
@@ -205,11 +209,27 @@ def main():
     w("")
     w("Profile (valgrind callgrind, camaro-phev UDDS, 50 runs): about 860 instructions per node; the PHEV step and the node loop take about 15 % each, the ledger (24 rows per step) 7 %, `tanh` of the shift schedule (Eq 3-59) about 14 % before it was reduced to one call per step, the battery's square root and the motor loss equation a few % each.")
     w("")
+    said = {}
     for label, goal, got, ok in rows:
         if not ok:
-            w(f"- {label}: {got} against {goal}. " + explain(label))
+            why = explain(label)
+            # Two misses with one cause: the reason once, the second points to it.
+            w(f"- {label}: {got} against {goal}. " + (f"The same cause as for \"{said[why]}\" above." if why in said else why))
+            said.setdefault(why, label)
     w("")
-    open(a.out, "w").write("\n".join(L) + "\n")
+    # Sections written by hand after a run (what one change measured) are
+    # kept: everything from the marker on.
+    kept = []
+    try:
+        old = open(a.out).read().split("\n")
+        if KEEP_MARKER in old:
+            kept = old[old.index(KEEP_MARKER):]
+    except OSError:
+        pass
+    text = "\n".join(L) + "\n"
+    if kept:
+        text += "\n" + "\n".join(kept).rstrip("\n") + "\n"
+    open(a.out, "w").write(text)
 
 
 def explain(label):
