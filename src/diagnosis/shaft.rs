@@ -27,7 +27,7 @@ use serde::Serialize;
 
 use super::effects::EffectKind;
 use super::fit::{self, Observer};
-use super::trip::{cumulative, interp, Channel, TripData};
+use super::trip::{cumulative, Channel, TripData};
 use super::{effect_reports, gap_pct, select, Adjusted, EffectReport, Selection};
 use crate::io::measured::MeasuredTrip;
 use crate::vehicle::{PowertrainKind, Vehicle};
@@ -117,7 +117,7 @@ impl Observer for OnMeasuredShaft<'_> {
         let p: Vec<f64> = self.torque_nm.iter().zip(&self.motor_rad_s).map(|(t, w)| t * w + m.loss_w(*t, *w) + v.accessory_w + v.overrun_accessory_w).collect();
         let t = &self.data.cum_t_s;
         let c = cumulative(t, &p);
-        self.data.edges_s.windows(2).map(|e| interp(t, &c, e[1]) - interp(t, &c, e[0])).collect()
+        crate::io::window_differences(t, &c, &self.data.edges_s)
     }
 }
 

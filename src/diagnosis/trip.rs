@@ -444,7 +444,7 @@ impl TripData {
             t.push(s.time_s);
             c.push(acc);
         }
-        self.edges_s.windows(2).map(|w| interp(&t, &c, w[1]) - interp(&t, &c, w[0])).collect()
+        crate::io::window_differences(&t, &c, &self.edges_s)
     }
 
     /// The same trip compared on another measured channel (`power_w` at
