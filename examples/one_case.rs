@@ -21,10 +21,10 @@ fn main() {
     let cal = synth::generate(&car, &check::calibration_target(), Injection::None, noise, offset + 1000);
     let (adj, _) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv).unwrap()).unwrap();
     let injections = check::injections(bev, false);
-    let seed = offset + 1 + (route_i * injections.len() + inj_i + 1) as u64;
+    let seed = check::case_seed(offset, 0, route_i * injections.len() + inj_i);
     let target = &check::targets(false)[route_i];
     let inj = injections[inj_i];
-    let c = if bev && matches!(inj, Injection::AccessoryPower { .. }) { SynthCar { ambient_c: Some(check::HEATER_DAY_C), ..car.clone() } } else { car.clone() };
+    let c = check::case_car(&car, bev, inj);
     let st = synth::generate(&c, target, inj, noise, seed);
     let d = diagnosis::diagnose(&adj, &measured::parse(&st.name, &st.csv).unwrap(), None).unwrap();
     println!("{} {} {:?} seed {seed}: verdict {} ({}), gap {:+.2} % band", id, target.name, inj, d.verdict, d.verdict_reason, d.gap_before_pct);

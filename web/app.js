@@ -141,8 +141,9 @@ function loadDiagnosis(fresh) {
   diagLoading.catch(() => { diagLoading = null; });
   return diagLoading;
 }
+const HAS_WORKERS = typeof Worker !== 'undefined';
 async function callDiagnosis(name, ...args) {
-  if (typeof Worker !== 'undefined') {
+  if (HAS_WORKERS) {
     return new Promise((ok, fail) => {
       const id = ++callId;
       const p = { name, args, ok, fail };
@@ -506,7 +507,7 @@ const diagView = new DiagnosisView({
   call: (name, ...args) => call(name, ...args),
   callDiagnosis: (name, ...args) => callDiagnosis(name, ...args),
   cancelDiagnosis: () => cancelDiagnosis(),
-  canStop: () => typeof Worker !== 'undefined',
+  canStop: () => HAS_WORKERS,
   spec: () => spec,
   vehicleName: () => (spec ? spec.name : ''),
   showError, clearError,

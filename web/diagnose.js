@@ -290,8 +290,7 @@ export class DiagnosisView {
         return false;
       }
       // Keep the trip (and its last compact copy) so another vehicle can be tried and the link still carries it.
-      for (const k of slots) compacts[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
-      Object.assign(this, { inputs: next, source, result: null, failure: msg, stopped: false, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
+      Object.assign(this, { inputs: next, source, result: null, failure: msg, stopped: false, compacts: this.keptCompacts(next), compactNotes: [], ranFor: JSON.stringify(vehicle) });
       this.d.showError(what ? `${what}: the diagnosis could not be run: ${msg}` : msg);
       this.render();
       this.d.persist();
@@ -308,6 +307,13 @@ export class DiagnosisView {
     return true;
   }
 
+  /** The compact copies `next` keeps without a new result: a link's own, or the last one of a trip still in its slot. */
+  keptCompacts(next) {
+    const out = {};
+    for (const k of ['measured', 'calibrate', 'validate']) out[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
+    return out;
+  }
+
   /**
    * Stops the diagnosis in progress (the user's Stop): its inputs are kept,
    * with no result, and can be diagnosed again with one click.
@@ -318,9 +324,7 @@ export class DiagnosisView {
     this.d.cancelDiagnosis();
     this.seq++;
     this.setBusy(false);
-    const compacts = {};
-    for (const k of ['measured', 'calibrate', 'validate']) compacts[k] = next[k]?.fixedCompact || (next[k] && next[k] === this.inputs[k] ? this.compacts[k] : null);
-    Object.assign(this, { inputs: next, source, result: null, failure: null, stopped: true, compacts, compactNotes: [], ranFor: JSON.stringify(vehicle) });
+    Object.assign(this, { inputs: next, source, result: null, failure: null, stopped: true, compacts: this.keptCompacts(next), compactNotes: [], ranFor: JSON.stringify(vehicle) });
     this.render();
     // The Stop button is gone with the busy line: keep the keyboard where the next step is.
     $('#diagnosis [data-testid=diag-again]')?.focus();

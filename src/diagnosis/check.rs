@@ -220,24 +220,38 @@ pub fn run_with(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64
         let spec = crate::presets::preset(id)?;
         let v = Vehicle::from_spec(&spec)?;
         let car = SynthCar { log_motor_torque: logs.motor_torque, log_engine_speed: logs.engine_speed, ..SynthCar::from_spec(&spec)? };
-        let winter = SynthCar { ambient_c: Some(HEATER_DAY_C), ..car.clone() };
         let bev = v.engine.is_none();
         let cal_trip = synth::generate(&car, &calibration_target(), Injection::None, noise, offset + 1000 + vi as u64);
         let (adj, cal) = calibrate(&v, &trip_of(&cal_trip)?)?;
         calibrations.push(cal);
-        let mut seed = offset + 1 + 10_000 * vi as u64;
+        let mut k = 0;
         for target in targets(quick) {
             let back_target = target.reversed();
             for inj in injections(bev, quick) {
-                seed += 1;
-                let c = if bev && matches!(inj, Injection::AccessoryPower { .. }) { &winter } else { &car };
-                let st = synth::generate(c, &target, inj, noise, seed);
-                let back = if logs.way_back { Some(trip_of(&synth::generate(c, &back_target, way_back_injection(inj), noise, seed + WAY_BACK_SEED))?) } else { None };
+                let seed = case_seed(offset, vi, k);
+                k += 1;
+                let c = case_car(&car, bev, inj);
+                let st = synth::generate(&c, &target, inj, noise, seed);
+                let back = if logs.way_back { Some(trip_of(&synth::generate(&c, &back_target, way_back_injection(inj), noise, seed + WAY_BACK_SEED))?) } else { None };
                 cases.push(one(&adj, id, &target.name, &st, back.as_ref(), seed)?);
             }
         }
     }
     Ok(summarise(noise_level, calibrations, cases))
+}
+
+/// The seed of case `k` (routes × injections in order) of the `vi`-th car.
+pub fn case_seed(offset: u64, vi: usize, k: usize) -> u64 {
+    offset + 1 + 10_000 * vi as u64 + k as u64 + 1
+}
+
+/// The car a case is driven with: a BEV's heater trips on the cold day.
+pub fn case_car(car: &SynthCar, bev: bool, inj: Injection) -> SynthCar {
+    if bev && matches!(inj, Injection::AccessoryPower { .. }) {
+        SynthCar { ambient_c: Some(HEATER_DAY_C), ..car.clone() }
+    } else {
+        car.clone()
+    }
 }
 
 /// One trip's case; with `back` (its way back) judged on the two fitted
