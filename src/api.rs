@@ -311,6 +311,11 @@ pub struct DiagnoseRequest {
     /// bundled cycles), matched by file name without directory and `.csv`.
     #[serde(default)]
     pub routes: Vec<NamedText>,
+    /// A calibration as its result (`diagnosis::calibrated`), used when no
+    /// calibration trip is given: a share link carries it when the trip
+    /// itself would make the link too long.
+    #[serde(default)]
+    pub calibrated: Option<crate::diagnosis::calibrated::CalibratedState>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -342,7 +347,16 @@ pub struct CompactTrip {
     /// measured. Kept so a link's diagnosis runs the engine at the logged speed too.
     #[serde(default)]
     pub engine_rpm: Vec<i64>,
+    /// The log's mean ambient temperature, 0.01 °C, if it has one: the
+    /// model drives at that day's road load (`TripData::mean_ambient_c`), so
+    /// without it a link's diagnosis of a winter trip ran at 20 °C (TripB16:
+    /// the model 8 % lower than from the upload).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient_centi_c: Option<i64>,
 }
+
+/// The coldest and hottest mean ambient a compact trip may give, °C.
+const COMPACT_AMBIENT_C: (f64, f64) = (-80.0, 80.0);
 
 /// Most samples of a compact trip (a day of 1 Hz driving).
 pub const MAX_COMPACT_SAMPLES: usize = 86_400;
@@ -363,6 +377,10 @@ impl CompactTrip {
         if self.battery_dw.is_empty() && self.fuel_dw.is_empty() {
             return Err(Error::input(&ctx, "no energy channel (battery_dw or fuel_dw)"));
         }
+        let ambient_c = self.ambient_centi_c.map(|a| a as f64 / 100.0);
+        if let Some(a) = ambient_c.filter(|a| !(COMPACT_AMBIENT_C.0..=COMPACT_AMBIENT_C.1).contains(a)) {
+            return Err(Error::field(&ctx, "ambient_centi_c", format!("expected {} to {} °C, got {a} °C", COMPACT_AMBIENT_C.0, COMPACT_AMBIENT_C.1)));
+        }
         let mut out = format!("# name: {}\ntime_s,speed_mps,grade_pct", self.name.replace(['\n', '\r'], " "));
         if !self.battery_dw.is_empty() {
             out += ",battery_power_kw";
@@ -375,6 +393,9 @@ impl CompactTrip {
         }
         if !self.engine_rpm.is_empty() {
             out += ",engine_speed_rpm";
+        }
+        if ambient_c.is_some() {
+            out += ",ambient_c";
         }
         out.push('\n');
         for k in 0..n {
@@ -391,6 +412,9 @@ impl CompactTrip {
             if !self.engine_rpm.is_empty() {
                 out += &format!(",{}", self.engine_rpm[k]);
             }
+            if let Some(a) = ambient_c {
+                out += &format!(",{a}");
+            }
             out.push('\n');
         }
         Ok(out)
@@ -403,7 +427,7 @@ impl CompactTrip {
         let (t_route, v_route) = data.route.to_time_series();
         let grade: Vec<f64> = trip.grade_series_pct(crate::diagnosis::trip::GRADE_WINDOW_M);
         let t_raw: Vec<f64> = trip.time_s.iter().map(|t| t - trip.time_s[0]).collect();
-        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new(), engine_rpm: Vec::new() };
+        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new(), engine_rpm: Vec::new(), ambient_centi_c: data.mean_ambient_c.map(|t| (t * 100.0).round() as i64) };
         // Mean power over each second of the measured channel(s), so the
         // energy is kept; speed and grade as the model drove them.
         let per_second = |series: &[f64], unit: f64| -> Vec<i64> {
@@ -485,6 +509,9 @@ pub struct OtherCompacts {
     /// A trip whose 1 Hz copy could not be made: (slot, message).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub compact_errors: Vec<(String, String)>,
+    /// The calibration as its result, for a link that cannot carry its trip.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibrated: Option<crate::diagnosis::calibrated::CalibratedState>,
 }
 
 impl OtherCompacts {
@@ -524,8 +551,20 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
         Some(bytes) => Some(m::parse_bytes(req.calibrate_file.as_deref().unwrap_or("calibration trip"), bytes)?),
         None => None,
     };
-    if let Some(t) = &cal_trip {
+    // A calibration's result for this vehicle is used as it is (a link's
+    // diagnosis is then its sender's, even where the trip's 1 Hz copy would
+    // calibrate slightly otherwise); for another vehicle the trip, when
+    // given, is calibrated on again.
+    let mut state = None;
+    let reuse = req.calibrated.as_ref().filter(|s| cal_trip.is_none() || s.vehicle_key == diagnosis::calibrated::vehicle_key(&v));
+    if let Some(s) = reuse {
+        let file = req.calibrate_file.as_deref().unwrap_or("calibration");
+        adj = s.rebuild(&v, &format!("{file} (the calibration's fitted constants)"))?;
+        calibration = Some(s.report.clone());
+        state = Some(s.clone());
+    } else if let Some(t) = &cal_trip {
         let (a, c) = diagnosis::calibrate(&v, t)?;
+        state = Some(diagnosis::calibrated::CalibratedState::of(&v, &a, &c));
         adj = a;
         calibration = Some(c);
     }
@@ -535,6 +574,7 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
         // A component table does not use the validation trip (a broken one
         // is no error here); the link still carries it when it can.
         let mut others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref().and_then(|r| r.as_ref().ok()));
+        others.calibrated = state;
         if let Some(Err(e)) = &other {
             others.compact_errors.push(("validate".into(), e.to_string()));
         }
@@ -544,7 +584,8 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
     }
     let trip = m::parse_bytes(&req.measured_file, measured)?;
     let other = other.transpose()?;
-    let others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref());
+    let mut others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref());
+    others.calibrated = state;
     let mut d = diagnosis::diagnose_with(&adj, &trip, other.as_ref(), req.validate_way_back)?;
     d.calibration = calibration;
     let compact = CompactTrip::from_trip(&trip, &v)?;
@@ -615,7 +656,7 @@ mod tests {
     #[test]
     fn a_requests_trips_are_copied_without_a_diagnosis_and_each_failure_is_named() {
         let (spec, [measured, cal, _]) = i3_trips();
-        let request = |m: &str, c: Option<&str>, v: Option<&str>| DiagnoseRequest { vehicle: spec.clone(), measured_file: m.into(), calibrate_file: c.map(Into::into), validate_file: v.map(Into::into), validate_way_back: false, routes: Vec::new() };
+        let request = |m: &str, c: Option<&str>, v: Option<&str>| DiagnoseRequest { vehicle: spec.clone(), measured_file: m.into(), calibrate_file: c.map(Into::into), validate_file: v.map(Into::into), validate_way_back: false, routes: Vec::new(), calibrated: None };
         let req = request("trip.csv", Some("cal.csv"), Some("broken.csv"));
         let out = compact_trips(&req, measured.as_bytes(), Some(cal.as_bytes()), Some(b"time_s,speed_mps,battery_power_kw\n0,0,1\n1,abc,1\n")).unwrap();
         assert_eq!(out.kind, "trip");
@@ -645,7 +686,7 @@ mod tests {
     #[test]
     fn the_other_trips_compact_copies_come_with_the_diagnosis() {
         let (spec, [measured, cal, val]) = i3_trips();
-        let req = DiagnoseRequest { vehicle: spec.clone(), measured_file: "m.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("v.csv".into()), validate_way_back: false, routes: Vec::new() };
+        let req = DiagnoseRequest { vehicle: spec.clone(), measured_file: "m.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("v.csv".into()), validate_way_back: false, routes: Vec::new(), calibrated: None };
         let DiagnoseResponse::Trip { compact, others, .. } = diagnose(&req, measured.as_bytes(), Some(cal.as_bytes()), Some(val.as_bytes())).unwrap() else { panic!("a trip") };
         let (c, v) = (others.calibrate_compact.unwrap(), others.validate_compact.unwrap());
         assert!(others.compact_errors.is_empty());
@@ -662,6 +703,78 @@ mod tests {
         let alone = DiagnoseRequest { calibrate_file: None, validate_file: None, ..req };
         let DiagnoseResponse::Trip { others, .. } = diagnose(&alone, measured.as_bytes(), None, None).unwrap() else { panic!("a trip") };
         assert!(others.calibrate_compact.is_none() && others.validate_compact.is_none());
+    }
+
+    /// A trip's 1 Hz copy carries its mean ambient temperature, so the
+    /// model drives the copy at the same day's road load as the upload (the
+    /// TU Munich winter trips: 3 °C, tyres × 1.16, air × 1.06).
+    #[test]
+    fn a_compact_copy_keeps_a_cold_days_road_load() {
+        use crate::synth::{self, Injection, Noise, SynthCar};
+        let spec = crate::presets::preset("i3-2014").unwrap();
+        let car = SynthCar::from_spec(&spec).unwrap();
+        let cold = SynthCar { ambient_c: Some(3.0), ..car };
+        let target = crate::diagnosis::check::targets(true).into_iter().next().unwrap();
+        let v = Vehicle::from_spec(&spec).unwrap();
+        let trip = crate::io::measured::parse("cold.csv", &synth::generate(&cold, &target, Injection::None, Noise { level: 1.0 }, 4).csv).unwrap();
+        let c = CompactTrip::from_trip(&trip, &v).unwrap();
+        let mean = crate::diagnosis::TripData::new(&trip, &v).unwrap().mean_ambient_c.unwrap();
+        assert!((mean - 3.0).abs() < 0.5, "{mean}");
+        assert_eq!(c.ambient_centi_c, Some((mean * 100.0).round() as i64));
+        let back = crate::io::measured::parse("copy.csv", &c.to_csv().unwrap()).unwrap();
+        let adj = crate::diagnosis::Adjusted::new(&v);
+        let sim = |t: &crate::io::measured::MeasuredTrip| crate::diagnosis::diagnose(&adj, t, None).unwrap().simulated_kj;
+        let (upload, copy) = (sim(&trip), sim(&back));
+        assert!((copy - upload).abs() < 0.005 * upload, "copy {copy} kJ, upload {upload} kJ");
+        // Without it (as before), the copy ran at the coefficients' 20 °C.
+        let warm = CompactTrip { ambient_centi_c: None, ..c.clone() };
+        let lost = sim(&crate::io::measured::parse("warm.csv", &warm.to_csv().unwrap()).unwrap());
+        assert!((upload - lost) > 0.02 * upload, "upload {upload} kJ, without the ambient {lost} kJ");
+        // A link's value out of any weather is refused by field.
+        let hot = CompactTrip { ambient_centi_c: Some(12_000), ..c };
+        let e = hot.to_csv().unwrap_err().to_string();
+        assert!(e.contains("ambient_centi_c") && e.contains("120 °C"), "{e}");
+    }
+
+    /// The calibration comes back as its result, and a request with that
+    /// result instead of the calibration trip (what a share link too short
+    /// for the trip carries) gives the same diagnosis, calibration report
+    /// included; for another vehicle it is refused by name.
+    #[test]
+    fn a_calibration_carried_as_its_result_diagnoses_as_its_trip() {
+        let (spec, [measured, cal, _]) = i3_trips();
+        let req = DiagnoseRequest { vehicle: spec.clone(), measured_file: "m.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: None, validate_way_back: false, routes: Vec::new(), calibrated: None };
+        let DiagnoseResponse::Trip { diagnosis: a, others, .. } = diagnose(&req, measured.as_bytes(), Some(cal.as_bytes()), None).unwrap() else { panic!("a trip") };
+        let state = others.calibrated.expect("the calibration's result");
+        // Through JSON, as the page and the link carry it.
+        let state: crate::diagnosis::calibrated::CalibratedState = serde_json::from_str(&serde_json::to_string(&state).unwrap()).unwrap();
+        let by_result = DiagnoseRequest { calibrated: Some(state.clone()), ..req.clone() };
+        let DiagnoseResponse::Trip { diagnosis: b, others, .. } = diagnose(&by_result, measured.as_bytes(), None, None).unwrap() else { panic!("a trip") };
+        assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+        assert!(b.calibration.is_some());
+        assert_eq!(others.calibrated.as_ref(), Some(&state), "kept for the next link");
+        assert!(others.calibrate_compact.is_none(), "no trip to copy");
+        // Uncalibrated it is another diagnosis: the result is what carries the calibration.
+        let plain = DiagnoseRequest { calibrate_file: None, ..req.clone() };
+        let DiagnoseResponse::Trip { diagnosis: c, .. } = diagnose(&plain, measured.as_bytes(), None, None).unwrap() else { panic!("a trip") };
+        assert_ne!(c.simulated_kj, a.simulated_kj);
+        // With the trip too, the result is used for its vehicle: a deliberately
+        // altered result shows it was (the trip would calibrate otherwise).
+        let mut altered = state.clone();
+        altered.noise_gap_pct = crate::diagnosis::BAND_MAX_PCT;
+        let both = DiagnoseRequest { calibrated: Some(altered), ..req.clone() };
+        let DiagnoseResponse::Trip { diagnosis: d, others, .. } = diagnose(&both, measured.as_bytes(), Some(cal.as_bytes()), None).unwrap() else { panic!("a trip") };
+        assert_eq!(d.calibration.as_ref().unwrap().noise_gap_pct, state.report.noise_gap_pct, "the report is the result's");
+        assert_eq!(others.calibrated.unwrap().noise_gap_pct, crate::diagnosis::BAND_MAX_PCT);
+        assert!(others.calibrate_compact.is_some(), "the trip still goes into the link");
+        // Another vehicle: without the trip refused, naming the file; with it calibrated again.
+        let leaf_spec = crate::presets::preset("leaf-2013").unwrap();
+        let leaf = DiagnoseRequest { vehicle: leaf_spec.clone(), ..by_result };
+        let e = diagnose(&leaf, measured.as_bytes(), None, None).err().expect("refused").to_string();
+        assert!(e.contains("c.csv (the calibration's fitted constants)") && e.contains("another vehicle"), "{e}");
+        let DiagnoseResponse::Trip { others, .. } = diagnose(&leaf, measured.as_bytes(), Some(cal.as_bytes()), None).unwrap() else { panic!("a trip") };
+        let leaf_v = Vehicle::from_spec(&leaf_spec).unwrap();
+        assert_eq!(others.calibrated.unwrap().vehicle_key, crate::diagnosis::calibrated::vehicle_key(&leaf_v), "calibrated again for the Leaf");
     }
 
     /// A component table does not use the validation trip, so a broken one
@@ -681,7 +794,7 @@ mod tests {
             NamedText { name: "udds.csv".into(), text: include_str!("../routes/cycles/udds.csv").into() },
         ];
         let broken = "time_s,speed_mps,fuel_rate_gps\n0,0,0.2\n1,oops,0.3\n";
-        let req = DiagnoseRequest { vehicle: spec, measured_file: "table.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("broken.csv".into()), validate_way_back: false, routes };
+        let req = DiagnoseRequest { vehicle: spec, measured_file: "table.csv".into(), calibrate_file: Some("c.csv".into()), validate_file: Some("broken.csv".into()), validate_way_back: false, routes, calibrated: None };
         let r = diagnose(&req, table.as_bytes(), Some(cal.as_bytes()), Some(broken.as_bytes())).unwrap();
         let DiagnoseResponse::Table { diagnosis, others } = r else { panic!("a table") };
         assert_eq!(diagnosis.rows.len(), 2);

@@ -707,10 +707,16 @@ function diagLinkInfo(hasDiag, level, len, fullLen, keep) {
   const kept = keep === 'full' ? ' (this browser keeps it for a reload)' : keep === 'trip' ? ' (this browser keeps the measured trip for a reload)' : ' (it is too long for this browser to keep for a reload, too)';
   if (level === 'none') return `This diagnosis is not in the share link: with its 1 Hz trip the link would be ${n(fullLen)} characters, more than the 16 KB a link may have. Share the file instead${kept}.`;
   const what = sh.measured.kind === 'table' ? 'the component table’s text' : 'this trip as a 1 Hz copy (speed, grade and measured power per second)';
-  if (level === 'trip') return `The share link (${n(len)} characters) carries ${what}, but not the calibration and validation trips: with them it would be ${n(fullLen)} characters, more than 16 KB. Share those files themselves.`;
+  // Without its trip, a calibration goes in as its fitted constants.
+  const constants = diagView.shareable({ extras: level === 'full' })?.calibrated ? ', with the calibration’s fitted constants (it opens calibrated as here)' : '';
+  if (level === 'trip') {
+    const both = sh.calibrate && sh.validate;
+    const dropped = [sh.calibrate && 'calibration trip', sh.validate && 'validation trip'].filter(Boolean).join(' and ');
+    return `The share link (${n(len)} characters) carries ${what}${constants}, but not the ${dropped} ${both ? 'themselves' : 'itself'}: with ${both ? 'them' : 'it'} it would be ${n(fullLen)} characters, more than 16 KB. Share ${both ? 'those files' : 'that file'} too${sh.calibrate ? ' (to calibrate another vehicle with it)' : ''}.`;
+  }
   const extras = [sh.calibrate && 'the calibration trip', sh.validate && 'the validation trip'].filter(Boolean);
   const opened = sh.stopped ? 'opened elsewhere or after a reload, it is there stopped, to be diagnosed with one click' : 'opened elsewhere, the diagnosis is recomputed from it';
-  return `The share link (${n(len)} characters) carries ${what}${extras.length ? ` and ${extras.join(' and ')}, as 1 Hz copies too` : ''}; ${opened}.`;
+  return `The share link (${n(len)} characters) carries ${what}${extras.length ? ` and ${extras.join(' and ')}, as 1 Hz copies too` : ''}${constants}; ${opened}.`;
 }
 
 function linkFor(frag) { return location.origin + location.pathname + '#' + frag; }

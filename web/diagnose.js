@@ -129,6 +129,11 @@ export class DiagnosisView {
       for (const slot of ['calibrate', 'validate']) if (this.inputs[slot] && this.compacts[slot]) out[slot] = { file: this.inputs[slot].file, compact: this.compacts[slot] };
       if (out.validate && this.wayBack) out.wayBack = true;
     }
+    // The calibration also goes in as its result (the model's fitted constants, about 2 KB), so the
+    // link opens calibrated exactly as here: with its trip left out for the 16 KB, or re-read from
+    // the trip's 1 Hz copy (which may calibrate slightly otherwise). The trip, when in, serves another vehicle.
+    const cal = this.inputs.calibrate;
+    if (cal?.calibrated) out.calibrated = { file: cal.file, state: cal.calibrated };
     // Stopped by the user: a reload or a link shows it stopped, and does not start it again by itself.
     if (this.stopped && !this.result) out.stopped = true;
     return out;
@@ -169,7 +174,7 @@ export class DiagnosisView {
   async addCalibration(files) {
     this.d.clearError();
     const have = this.inputs.calibrate;
-    if (!have) return this.upload('calibrate', files);
+    if (!have?.bytes) return this.upload('calibrate', files);
     let item;
     try {
       const all = [{ name: have.file, bytes: have.bytes }, ...(await Promise.all(files.map(readUpload)))];
@@ -231,6 +236,8 @@ export class DiagnosisView {
         const t = shared[slot];
         if (t) next[slot] = { file: t.file, fixedCompact: t.compact, bytes: enc.encode(await this.d.callDiagnosis('compact_trip_csv', t.compact)) };
       }
+      // The calibration's result: with its trip, or alone when the link had no room for the trip.
+      if (shared.calibrated) next.calibrate = { ...(next.calibrate || { file: shared.calibrated.file }), calibrated: shared.calibrated.state };
     } catch (e) {
       this.failure = e.message;
       this.render();
@@ -279,6 +286,8 @@ export class DiagnosisView {
       if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
       if (seq !== this.seq) return false;
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
+      // The model uses the calibration's result when it is for this vehicle, else calibrates on the trip.
+      if (next.calibrate?.calibrated) req.calibrated = next.calibrate.calibrated;
       if (next.validate) req.validate_file = next.validate.file;
       if (next.validate && this.wayBack) req.validate_way_back = true;
       res = await this.d.callDiagnosis('diagnose', req, next.measured.bytes, next.calibrate?.bytes, next.validate?.bytes);
@@ -310,6 +319,8 @@ export class DiagnosisView {
       return false;
     }
     if (seq !== this.seq) return false;
+    // The calibration's result stays with its trip, for a link that has no room for the trip.
+    if (next.calibrate && res.calibrated) next = { ...next, calibrate: { ...next.calibrate, calibrated: res.calibrated } };
     // What the model read decides how a link carries it: a component table as its text, a trip as its 1 Hz copy.
     if (res.kind === 'table' && next.measured.kind !== 'table') next = { ...next, measured: { ...next.measured, kind: 'table', text: new TextDecoder('utf-8').decode(next.measured.bytes) } };
     else if (res.kind === 'trip' && next.measured.kind !== 'trip') next = { ...next, measured: { ...next.measured, kind: 'trip' } };
@@ -437,8 +448,10 @@ export class DiagnosisView {
       if (!item) continue;
       at.append(el('span', { class: 'file-name', text: item.file }));
       if (slot === 'measured' && this.source !== 'upload') at.append(el('span', { class: 'muted', text: this.source === 'link' ? ' (the 1 Hz copy in the link)' : ' (the 1 Hz copy saved in this browser)' }));
+      const constantsOnly = slot === 'calibrate' && !item.bytes;
+      if (constantsOnly) at.append(el('span', { class: 'muted', dataset: { testid: 'calibrate-constants-only' }, text: ` (its fitted constants only, from the ${this.source === 'link' ? 'link' : 'saved state'}: upload the trip to add trips to it or to calibrate another vehicle)` }));
       at.append(' ', el('button', { type: 'button', class: 'small', 'aria-label': `Remove ${item.file}`, onclick: () => this.remove(slot) }, 'Remove'));
-      if (slot === 'calibrate') at.append(' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'calibrate-add' }, onclick: () => $('#diag-calibrate-add-file').click() }, 'Add a trip'));
+      if (slot === 'calibrate' && !constantsOnly) at.append(' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'calibrate-add' }, onclick: () => $('#diag-calibrate-add-file').click() }, 'Add a trip'));
     }
   }
 

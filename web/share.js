@@ -9,11 +9,15 @@
 //   vehicle of its own. `dg.m` is the measured trip as the model's 1 Hz
 //   compact copy (`{f: file, n: name, s: speed cm/s, g: grade 0.01 %,
 //   b: battery 10 W, u: fuel 10 W}`, each delta-encoded as packNodes does;
-//   `b`/`u` left out when not measured) or, for a component table, its text
+//   `b`/`u` left out when not measured; `a`: its mean ambient, 0.01 °C, when
+//   logged) or, for a component table, its text
 //   (`{f, x}`). `dg.c` / `dg.v`: the calibration / validation trips, compact
 //   the same way (the page leaves them out when the link would exceed 16 KB).
 //   `dg.b: 1`: the validation trip is the way back; `dg.s: 1`: the user
 //   stopped the diagnosis before it finished (the page opens it stopped).
+//   `dg.k`: the calibration as its result (`{f: file, x: the model's
+//   CalibratedState}`, checked by the model), with or without its trip: the
+//   model uses it for the vehicle it was made for.
 // - `vw: 'd'`: the link opens on the diagnosis view.
 
 export const PREFIX = 'v1.';
@@ -23,6 +27,7 @@ const MAX_ROUTES = 50;
 const MAX_NODES = 2_000_000;
 const MAX_SAMPLES = 86_400; // a compact trip: a day of 1 Hz driving (as the model's MAX_COMPACT_SAMPLES)
 const MAX_TABLE = 200_000; // characters of a component table
+const MAX_CALIBRATED = 50_000; // characters of a calibration's result (a few thousand in practice)
 const MAX_SAMPLE_VALUE = 1e9;
 
 // ---- node quantisation (the page uses quantised nodes for uploads, so a link reproduces them exactly) ----
@@ -110,12 +115,13 @@ function packTrip(t) {
   if (c.fuel_dw.length) w.u = deltas(c.fuel_dw);
   if (c.torque_dnm?.length) w.q = deltas(c.torque_dnm);
   if (c.engine_rpm?.length) w.r = deltas(c.engine_rpm);
+  if (Number.isInteger(c.ambient_centi_c)) w.a = c.ambient_centi_c;
   return w;
 }
 
 function unpackTrip(p, where) {
   if (!isObj(p)) fail(`${where}: expected an object`);
-  onlyKeys(p, ['f', 'n', 's', 'g', 'b', 'u', 'q', 'r'], where);
+  onlyKeys(p, ['f', 'n', 's', 'g', 'b', 'u', 'q', 'r', 'a'], where);
   const file = str(p.f, `${where}.file`, 255);
   const name = str(p.n, `${where}.name`, 500);
   const cols = {};
@@ -131,6 +137,11 @@ function unpackTrip(p, where) {
     if (m !== n && !(m === 0 && key !== 'grade_cpct')) fail(`${where}.${key}: ${m} values for ${n} samples`);
   }
   if (!cols.battery_dw.length && !cols.fuel_dw.length) fail(`${where}: no energy channel (battery_dw or fuel_dw)`);
+  // The log's mean ambient, 0.01 °C (the model drives at that day's road load).
+  if (p.a !== undefined) {
+    if (!Number.isInteger(p.a)) fail(`${where}.ambient_centi_c: expected a whole number`);
+    cols.ambient_centi_c = numIn(p.a, `${where}.ambient_centi_c`, -8000, 8000);
+  }
   return { file, compact: { name, ...cols } };
 }
 
@@ -138,6 +149,7 @@ function unpackTrip(p, where) {
 function packDiagnosis(d) {
   const w = { m: d.measured.kind === 'table' ? { f: d.measured.file, x: d.measured.text } : packTrip(d.measured) };
   if (d.calibrate) w.c = packTrip(d.calibrate);
+  if (d.calibrated) w.k = { f: d.calibrated.file, x: d.calibrated.state };
   if (d.validate) w.v = packTrip(d.validate);
   if (d.validate && d.wayBack) w.b = 1;
   if (d.stopped) w.s = 1;
@@ -146,7 +158,7 @@ function packDiagnosis(d) {
 
 function unpackDiagnosis(w) {
   if (!isObj(w)) fail('diagnosis: expected an object');
-  onlyKeys(w, ['m', 'c', 'v', 'b', 's'], 'diagnosis');
+  onlyKeys(w, ['m', 'c', 'v', 'b', 's', 'k'], 'diagnosis');
   if (!isObj(w.m)) fail('diagnosis.measured: expected an object');
   let measured;
   if ('x' in w.m) {
@@ -158,6 +170,14 @@ function unpackDiagnosis(w) {
   const out = { measured };
   if (w.c !== undefined) out.calibrate = unpackTrip(w.c, 'diagnosis.calibrate');
   if (w.v !== undefined) out.validate = unpackTrip(w.v, 'diagnosis.validate');
+  if (w.k !== undefined) {
+    // Its fields and values are the model's to check (`diagnosis::calibrated`).
+    if (!isObj(w.k)) fail('diagnosis.calibrated: expected an object');
+    onlyKeys(w.k, ['f', 'x'], 'diagnosis.calibrated');
+    if (!isObj(w.k.x)) fail('diagnosis.calibrated.state: expected an object');
+    if (JSON.stringify(w.k.x).length > MAX_CALIBRATED) fail(`diagnosis.calibrated.state: longer than ${MAX_CALIBRATED} characters`);
+    out.calibrated = { file: str(w.k.f, 'diagnosis.calibrated.file', 255), state: w.k.x };
+  }
   if (w.b !== undefined) {
     if (w.b !== 1 || !out.validate) fail('diagnosis.way_back: expected 1, with a validation trip');
     out.wayBack = true;

@@ -12,11 +12,11 @@
 //! and fuel cut-off act on the simulated fuel series afterwards, because the
 //! thesis' engine has no thermal state and no cut-off logic to extend.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::vehicle::Vehicle;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EffectKind {
     AccessoryPower,

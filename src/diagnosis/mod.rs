@@ -22,6 +22,7 @@
 //! trace. It is added to the model for every later candidate, so the shape
 //! of that mismatch no longer competes with the effect being looked for.
 
+pub mod calibrated;
 pub mod check;
 pub mod effects;
 pub mod fit;
@@ -31,7 +32,7 @@ pub mod shaft;
 pub mod table;
 pub mod trip;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::balance::Case;
 use crate::error::Result;
@@ -71,7 +72,8 @@ pub const RUNNER_UP_MARGIN: f64 = 0.05;
 /// Pairs are tried among this many best single effects.
 pub const PAIR_POOL: usize = 3;
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ParamReport {
     pub name: String,
     pub magnitude: f64,
@@ -270,7 +272,8 @@ fn carry_reading_plain(verdict: &str, ties: &[String], before_pct: f64, after_pc
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Calibration {
     pub trip: String,
     pub effects: Vec<ParamReport>,

@@ -19,9 +19,10 @@
 //! signature. Windows a fit may not see (another fold) are missing
 //! observations of the filter, not zeros.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DriftNoise {
     /// Standard deviation of the independent part of a window's error, J.
     pub white_j: f64,

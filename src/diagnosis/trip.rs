@@ -84,15 +84,34 @@ pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &
 /// not of a trip. The terms that depend on the model's power follow every
 /// candidate (a candidate changes the trace they are computed from); the
 /// kinematic ones (speed, acceleration) are the same for all.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Discrepancy {
     /// Coefficient of each feature (power per unit of the feature).
     pub beta: [f64; DISCREPANCY_FEATURES],
     /// The calibration trip's highest speed, m/s, and positive flat-road
     /// power, W: the speed polynomial and the power's square are evaluated
     /// at no more than these (never extrapolated beyond what was fitted).
+    #[serde(with = "unlimited")]
     pub speed_max_mps: f64,
+    #[serde(with = "unlimited")]
     pub pos_max_w: f64,
+}
+
+/// A limit that may be +∞ (a closing constant has none), as `null` in JSON,
+/// which has no infinity.
+mod unlimited {
+    use serde::{Deserialize, Deserializer, Serializer};
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_infinite() && *x > 0.0 {
+            s.serialize_none()
+        } else {
+            s.serialize_some(x)
+        }
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
 }
 
 /// Fuel energy a joule of a PHEV's battery terminal energy is counted as,

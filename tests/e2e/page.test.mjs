@@ -950,6 +950,46 @@ test('several calibration trips chosen together are joined and calibrated on; th
   await ctx.close();
 });
 
+test('a calibration too long for the link goes in as its fitted constants: the link opens calibrated, with the sender\'s verdict', async (t) => {
+  const ctx = await context();
+  const page = await open(ctx);
+  // Three calibration trips of the car without an effect, joined: their 1 Hz copy would take the link past 16 KB.
+  await diagnoseUpload(page, 'i3-2014', TRIP, [CALIB, CALIB_TOWN, TORQUE_CALIB]);
+  assert.equal(await errorText(page), '');
+  assert.equal(await verdictName(page), 'accessory_power');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  const cal = await page.textContent('[data-testid=calibration]');
+  await page.waitForFunction(() => /fitted constants/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
+  const info = await page.textContent('[data-testid=diag-link-info]');
+  t.diagnostic(info);
+  assert.match(info, /with the calibration’s fitted constants \(it opens calibrated as here\), but not the calibration trip itself: with it it would be [\d,]+ characters, more than 16 KB/);
+  const url = await shareUrl(page);
+  assert.ok(url.length <= 16 * 1024, `${url.length} characters`);
+  t.diagnostic(`link with the calibration's constants: ${url.length} characters`);
+  // A fresh page: the same calibration and verdict, without the calibration trip.
+  const { ctx: ctx2, fresh } = await diagnosisFromLink(url, 'accessory_power');
+  assert.equal(await fresh.textContent('[data-testid=calibration]'), cal, 'the calibration as the sender saw it');
+  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted, 'the same fit (the fixture is 1 Hz already)');
+  assert.match(await fresh.textContent('#diag-calibrate-name'), /i3-hwfet-calibration\.csv \+ .*\(its fitted constants only, from the link: upload the trip to add trips to it or to calibrate another vehicle\)/);
+  assert.equal(await fresh.locator('[data-testid=calibrate-add]').count(), 0, 'no trip to add to');
+  await shot(fresh, '23-diagnosis-calibration-constants-from-link');
+  // The constants are the i3's: for another vehicle they are refused by name, and the trip stays for it.
+  await fresh.selectOption('[data-testid=vehicle-select]', 'leaf-2013');
+  await fresh.waitForSelector('[data-testid=diagnosis][data-state=error]');
+  assert.match(await errorText(fresh), /fitted constants\).*was made for another vehicle/);
+  await fresh.selectOption('[data-testid=vehicle-select]', 'i3-2014');
+  await diagDone(fresh);
+  assert.equal(await verdictName(fresh), 'accessory_power');
+  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted);
+  // Sharing again from the fresh page keeps the constants.
+  const again = await shareUrl(fresh);
+  const { ctx: ctx3, fresh: third } = await diagnosisFromLink(again, 'accessory_power');
+  assert.equal(await third.textContent('[data-testid=calibration]'), cal);
+  await ctx3.close();
+  await ctx2.close();
+  await ctx.close();
+});
+
 test('a component measurement table is diagnosed row by row and shared as its text', async () => {
   const ctx = await context();
   const page = await open(ctx);
