@@ -24,6 +24,15 @@ use crate::vehicle::Vehicle;
 /// More effects than any calibration applies (two constants, then at most
 /// `CALIBRATION_STAGES` stages of a pair each): a longer list is not one.
 const MAX_APPLIED: usize = 32;
+/// Far beyond any fitted state (a real calibration's coefficients are watts
+/// per unit of features of order 1–10⁴, its drift kilojoules), yet small
+/// enough that nothing overflows on a day of driving: a diagnosis on an
+/// accepted state is finite, however odd.
+const MAX_BETA: f64 = 1e7;
+const MAX_SPEED_MPS: f64 = 1000.0;
+const MAX_POWER_W: f64 = 1e9;
+const MAX_DRIFT_J: f64 = 1e12;
+const MAX_TAU_S: f64 = 1e6;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -97,16 +106,17 @@ impl CalibratedState {
         }
         adj.noise_gap_pct = self.noise_gap_pct;
         if let Some(d) = &self.discrepancy {
-            let finite = d.beta.iter().all(|b| b.is_finite());
-            if !finite || d.speed_max_mps.is_nan() || d.speed_max_mps < 0.0 || d.pos_max_w.is_nan() || d.pos_max_w < 0.0 {
-                return Err(bad("discrepancy: expected finite coefficients and non-negative limits (or none)".into()));
+            let coefficients = d.beta.iter().all(|b| b.abs() <= MAX_BETA);
+            let limit = |x: f64, hi: f64| x == f64::INFINITY || (0.0..=hi).contains(&x);
+            if !coefficients || !limit(d.speed_max_mps, MAX_SPEED_MPS) || !limit(d.pos_max_w, MAX_POWER_W) {
+                return Err(bad(format!("discrepancy: expected coefficients within ±{MAX_BETA:e}, a speed limit of 0 to {MAX_SPEED_MPS} m/s and a power limit of 0 to {MAX_POWER_W:e} W (or none)")));
             }
             adj.discrepancy = Some(d.clone());
         }
         if let Some(n) = self.drift {
-            let ok = [n.white_j, n.drift_j, n.tau_s, n.window_s].iter().all(|x| x.is_finite() && *x >= 0.0) && n.tau_s > 0.0 && n.window_s > 0.0;
+            let ok = n.white_j > 0.0 && n.white_j <= MAX_DRIFT_J && (0.0..=MAX_DRIFT_J).contains(&n.drift_j) && (1.0..=MAX_TAU_S).contains(&n.tau_s) && n.window_s == super::trip::WINDOW_S;
             if !ok {
-                return Err(bad("drift: expected finite non-negative energies and positive times".into()));
+                return Err(bad(format!("drift: expected a white error of more than 0 to {MAX_DRIFT_J:e} J, a drift of 0 to {MAX_DRIFT_J:e} J, a correlation time of 1 to {MAX_TAU_S} s and {} s windows", super::trip::WINDOW_S)));
             }
             adj.drift = Some(n);
         }
@@ -174,6 +184,37 @@ mod tests {
             assert_eq!(a, b, "{cal}: the same diagnosis");
             assert!(a.contains("\"verdict\":\"accessory_power\""), "{cal}: {}", &a[..300.min(a.len())]);
         }
+    }
+
+    /// The furthest corners a state may have: diagnosed, nothing is NaN or
+    /// infinite (a link is untrusted input).
+    #[test]
+    fn a_state_at_its_limits_gives_a_finite_diagnosis() {
+        let v = Vehicle::from_spec(&presets::preset("i3-2014").unwrap()).unwrap();
+        let cal = "i3-hwfet-calibration.csv";
+        let (adj, report) = calibrate(&v, &trip(cal, &fixture(cal))).unwrap();
+        let state = CalibratedState::of(&v, &adj, &report);
+        let m = trip("m.csv", &fixture("i3-udds-heater-2500w.csv"));
+        let mut corners = Vec::new();
+        for sign in [1.0, -1.0] {
+            let mut s = state.clone();
+            s.discrepancy = Some(Discrepancy { beta: [sign * MAX_BETA; crate::diagnosis::trip::DISCREPANCY_FEATURES], speed_max_mps: f64::INFINITY, pos_max_w: f64::INFINITY });
+            s.drift = Some(DriftNoise { white_j: 1e-9, drift_j: MAX_DRIFT_J, tau_s: 1.0, window_s: crate::diagnosis::trip::WINDOW_S });
+            s.noise_gap_pct = BAND_MAX_PCT;
+            corners.push(s);
+        }
+        let mut big = state.clone();
+        big.drift = Some(DriftNoise { white_j: MAX_DRIFT_J, drift_j: 0.0, tau_s: MAX_TAU_S, window_s: crate::diagnosis::trip::WINDOW_S });
+        corners.push(big);
+        for s in corners {
+            let d = diagnose(&s.rebuild(&v, "link").unwrap(), &m, None).unwrap();
+            let mut numbers = vec![d.measured_kj, d.simulated_kj, d.gap_before_pct, d.gap_after_pct, d.noise_band_pct];
+            numbers.extend(d.effects.iter().flat_map(|e| [e.magnitude, e.explained_pct, e.heldout_gap_after_pct]));
+            assert!(numbers.iter().all(|x| x.is_finite()), "{numbers:?}");
+        }
+        let mut s = state;
+        s.drift.as_mut().unwrap().white_j = 0.0;
+        assert!(s.rebuild(&v, "link").unwrap_err().to_string().contains("drift"));
     }
 
     #[test]
