@@ -21,7 +21,7 @@ fi
 export RUSTC_BOOTSTRAP=1
 cargo fuzz build -O --fuzz-dir fuzz
 total=0
-for t in route_csv gpx route_json vehicle_json simulate measured_csv; do
+for t in route_csv gpx route_json vehicle_json simulate measured_csv calibrated_state; do
   out=$(cargo fuzz run -O --fuzz-dir fuzz "$t" "fuzz/corpus/$t" -- "${mode[@]}" -max_len=20000 -rss_limit_mb=2048 -timeout=10 2>&1) || { echo "$out" | tail -30; echo "fuzz: $t crashed"; exit 1; }
   runs=$(echo "$out" | awk '/^Done [0-9]+ runs/ {print $2}' | tail -1)
   [ -n "$runs" ] || runs=$(ls "fuzz/corpus/$t" | wc -l)
