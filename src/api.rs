@@ -80,6 +80,51 @@ pub fn parse_route_file(file: &str, text: &str) -> Result<RouteOut> {
     parse_route_text(file, text)
 }
 
+/// A logged drive (a measured-trip CSV: time, speed, optional elevation or
+/// grade, any other columns) as a route to compare: driven at 1 Hz as the
+/// diagnosis drives it (`diagnosis::trip::driven_route`); its energy
+/// channels, if any, are not used here.
+pub fn parse_log_route(file: &str, bytes: &[u8]) -> Result<RouteOut> {
+    let trip = crate::io::measured::parse_trace_bytes(file, bytes)?;
+    let route = crate::diagnosis::trip::driven_route(&trip)?;
+    let mut notes = vec![format!(
+        "read as a trip log: its speed{} per second, as the diagnosis drives it; the log's energy channels are not used here (diagnose it to compare them)",
+        if trip.elevation_m.is_some() { " and the grade from its elevation (over 150 m)" } else if trip.grade_pct.is_some() { " and grade" } else { ", on the flat (no elevation or grade column)" }
+    )];
+    if let Some(t) = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64).filter(|t| t.is_finite()) {
+        notes.push(format!("the log's mean ambient temperature, {t:.1} °C, is not part of a route: set the vehicle's ambient temperature (`glider.ambient_c`; the page's Ambient temperature) to drive at that day's road load"));
+    }
+    // How the trace was read; what the parser said about energy channels
+    // (a current's sign, a second fuel column) does not concern a route.
+    let about_energy = |n: &str| ["battery", "fuel", "torque", "engine speed", "current", "voltage"].iter().any(|w| n.contains(w));
+    notes.extend(trip.notes.iter().filter(|n| !about_energy(n)).cloned());
+    Ok(route_out(route, Vec::new(), notes))
+}
+
+/// A route file as bytes (what the CLI reads): [`parse_route_file`] for a
+/// UTF-8 route file; a file that is not one but reads as a logged drive
+/// (other columns, `;` separators, Latin-1) as [`parse_log_route`]. When
+/// neither reads it, the route parser's error stands (the log parser's for
+/// a file that is not UTF-8).
+pub fn parse_route_bytes(file: &str, bytes: &[u8]) -> Result<RouteOut> {
+    let text = match std::str::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(_) => return parse_log_route(file, bytes),
+    };
+    let route_err = match parse_route_file(file, text) {
+        Ok(r) => return Ok(r),
+        Err(e) if looks_like_gpx(file, text) => return Err(e),
+        Err(e) => e,
+    };
+    match parse_log_route(file, bytes) {
+        Ok(r) => Ok(r),
+        // The log parser read the header as a log's and stopped further down
+        // (a bad cell): its error is the one about this file.
+        Err(log_err @ Error::Line { line: log_line, .. }) if matches!(route_err, Error::Line { line, .. } if line < log_line) => Err(log_err),
+        Err(_) => Err(route_err),
+    }
+}
+
 /// Whether a route file is GPX (by name, or by an XML start).
 pub fn looks_like_gpx(file: &str, text: &str) -> bool {
     let head = text.trim_start_matches('\u{feff}').trim_start();
@@ -347,12 +392,13 @@ pub struct CompactTrip {
     /// measured. Kept so a link's diagnosis runs the engine at the logged speed too.
     #[serde(default)]
     pub engine_rpm: Vec<i64>,
-    /// The log's mean ambient temperature, 0.01 °C, if it has one: the
-    /// model drives at that day's road load (`TripData::mean_ambient_c`), so
-    /// without it a link's diagnosis of a winter trip ran at 20 °C (TripB16:
-    /// the model 8 % lower than from the upload).
+    /// The log's mean ambient temperature, °C, if it has one, as it is (one
+    /// number): the model drives at that day's road load
+    /// (`TripData::mean_ambient_c`), so without it a link's diagnosis of a
+    /// winter trip ran at 20 °C (TripB16: the model 8 % lower than from the
+    /// upload).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ambient_centi_c: Option<i64>,
+    pub ambient_c: Option<f64>,
 }
 
 /// The coldest and hottest mean ambient a compact trip may give, °C.
@@ -377,9 +423,9 @@ impl CompactTrip {
         if self.battery_dw.is_empty() && self.fuel_dw.is_empty() {
             return Err(Error::input(&ctx, "no energy channel (battery_dw or fuel_dw)"));
         }
-        let ambient_c = self.ambient_centi_c.map(|a| a as f64 / 100.0);
+        let ambient_c = self.ambient_c;
         if let Some(a) = ambient_c.filter(|a| !(COMPACT_AMBIENT_C.0..=COMPACT_AMBIENT_C.1).contains(a)) {
-            return Err(Error::field(&ctx, "ambient_centi_c", format!("expected {} to {} °C, got {a} °C", COMPACT_AMBIENT_C.0, COMPACT_AMBIENT_C.1)));
+            return Err(Error::field(&ctx, "ambient_c", format!("expected {} to {} °C, got {a} °C", COMPACT_AMBIENT_C.0, COMPACT_AMBIENT_C.1)));
         }
         let mut out = format!("# name: {}\ntime_s,speed_mps,grade_pct", self.name.replace(['\n', '\r'], " "));
         if !self.battery_dw.is_empty() {
@@ -427,7 +473,7 @@ impl CompactTrip {
         let (t_route, v_route) = data.route.to_time_series();
         let grade: Vec<f64> = trip.grade_series_pct(crate::diagnosis::trip::GRADE_WINDOW_M);
         let t_raw: Vec<f64> = trip.time_s.iter().map(|t| t - trip.time_s[0]).collect();
-        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new(), engine_rpm: Vec::new(), ambient_centi_c: data.mean_ambient_c.map(|t| (t * 100.0).round() as i64) };
+        let mut c = CompactTrip { name: trip.name.clone(), speed_cmps: Vec::new(), grade_cpct: Vec::new(), battery_dw: Vec::new(), fuel_dw: Vec::new(), torque_dnm: Vec::new(), engine_rpm: Vec::new(), ambient_c: data.mean_ambient_c };
         // Mean power over each second of the measured channel(s), so the
         // energy is kept; speed and grade as the model drove them.
         let per_second = |series: &[f64], unit: f64| -> Vec<i64> {
@@ -705,6 +751,40 @@ mod tests {
         assert!(others.calibrate_compact.is_none() && others.validate_compact.is_none());
     }
 
+    /// A logged drive uploaded as a route is the route the diagnosis drives
+    /// for it (so both views drive one trace), whatever else the log holds:
+    /// a TU Munich-style log (`;`, Latin-1, 10 Hz, no energy column needed)
+    /// reads too. A file neither parser reads keeps the message about it.
+    #[test]
+    fn a_logged_drive_uploads_as_the_route_the_diagnosis_drives() {
+        let (spec, [log, ..]) = i3_trips();
+        let v = Vehicle::from_spec(&spec).unwrap();
+        let out = parse_route_bytes("drive.csv", log.as_bytes()).unwrap();
+        let trip = crate::io::measured::parse("drive.csv", &log).unwrap();
+        assert_eq!(out.route, crate::diagnosis::TripData::new(&trip, &v).unwrap().route);
+        assert!(out.notes[0].starts_with("read as a trip log: its speed and the grade from its elevation"), "{:?}", out.notes);
+        assert!(out.notes[1].starts_with("the log's mean ambient temperature, ") && out.notes[1].contains("glider.ambient_c"), "{:?}", out.notes);
+        // (the log's battery current sign note is the diagnosis', not the route's)
+        assert!(trip.notes.iter().any(|n| n.contains("battery current")) && !out.notes.iter().any(|n| n.contains("battery")), "{:?}", out.notes);
+        // 20 s at 10 Hz, as the TU Munich i3 logs are written.
+        let mut tum = b"Time [s];Velocity [km/h];Elevation [m];Battery Temperature [\xb0C];Throttle [%]\n".to_vec();
+        for k in 0..=200 {
+            let t = k as f64 / 10.0;
+            tum.extend(format!("{t:.1};{:.2};{:.1};20;5\n", 36.0 * (t / 20.0 * std::f64::consts::PI).sin().abs(), 500.0 + t * 0.1).into_bytes());
+        }
+        let out = parse_route_bytes("TripX.csv", &tum).unwrap();
+        assert!((out.time_s - 20.0).abs() < 1e-9, "{} s", out.time_s);
+        assert!((out.distance_m - 127.3).abs() < 2.0, "{} m: 10 m/s peak, half a sine over 20 s", out.distance_m);
+        assert!(out.notes.iter().any(|n| n.contains("Latin-1")), "{:?}", out.notes);
+        // Neither: the message is about the file as what it looks like.
+        let bad_log = parse_route_bytes("bad.csv", b"time_s,speed_kmh,throttle\n0,0,1\n1,oops,2\n1,3,4\n").unwrap_err().to_string();
+        assert!(bad_log.contains("line 3") && bad_log.contains("speed_kmh") && bad_log.contains("oops"), "{bad_log}");
+        let bad_route = parse_route_bytes("bad.csv", b"distance_m,speed_mps,grade_pct,idle_s\n0,0,0,0\n10,x,0,0\n").unwrap_err().to_string();
+        assert!(bad_route.contains("line 3: column 2: expected a number, got `x`"), "{bad_route}");
+        let neither = parse_route_bytes("notes.csv", b"hello,world\n1,2\n").unwrap_err().to_string();
+        assert!(neither.contains("expected a header such as `distance_m,speed_mps,grade_pct,idle_s`"), "{neither}");
+    }
+
     /// A trip's 1 Hz copy carries its mean ambient temperature, so the
     /// model drives the copy at the same day's road load as the upload (the
     /// TU Munich winter trips: 3 °C, tyres × 1.16, air × 1.06).
@@ -720,20 +800,20 @@ mod tests {
         let c = CompactTrip::from_trip(&trip, &v).unwrap();
         let mean = crate::diagnosis::TripData::new(&trip, &v).unwrap().mean_ambient_c.unwrap();
         assert!((mean - 3.0).abs() < 0.5, "{mean}");
-        assert_eq!(c.ambient_centi_c, Some((mean * 100.0).round() as i64));
+        assert_eq!(c.ambient_c, Some(mean));
         let back = crate::io::measured::parse("copy.csv", &c.to_csv().unwrap()).unwrap();
         let adj = crate::diagnosis::Adjusted::new(&v);
         let sim = |t: &crate::io::measured::MeasuredTrip| crate::diagnosis::diagnose(&adj, t, None).unwrap().simulated_kj;
         let (upload, copy) = (sim(&trip), sim(&back));
         assert!((copy - upload).abs() < 0.005 * upload, "copy {copy} kJ, upload {upload} kJ");
         // Without it (as before), the copy ran at the coefficients' 20 °C.
-        let warm = CompactTrip { ambient_centi_c: None, ..c.clone() };
+        let warm = CompactTrip { ambient_c: None, ..c.clone() };
         let lost = sim(&crate::io::measured::parse("warm.csv", &warm.to_csv().unwrap()).unwrap());
         assert!((upload - lost) > 0.02 * upload, "upload {upload} kJ, without the ambient {lost} kJ");
         // A link's value out of any weather is refused by field.
-        let hot = CompactTrip { ambient_centi_c: Some(12_000), ..c };
+        let hot = CompactTrip { ambient_c: Some(120.0), ..c };
         let e = hot.to_csv().unwrap_err().to_string();
-        assert!(e.contains("ambient_centi_c") && e.contains("120 °C"), "{e}");
+        assert!(e.contains("ambient_c") && e.contains("120 °C"), "{e}");
     }
 
     /// The calibration comes back as its result, and a request with that

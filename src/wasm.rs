@@ -110,6 +110,16 @@ pub fn parse_route(file: &str, text: &str) -> Result<String, JsError> {
 }
 
 #[cfg(feature = "diagnose-module")]
+/// An upload the route parser refused, read again as bytes: a route file,
+/// or else a logged drive (a measured-trip CSV) as a route to compare
+/// (`RouteOut` JSON; `api::parse_route_bytes`, which also picks the message
+/// when neither reads it).
+#[wasm_bindgen]
+pub fn parse_route_bytes(file: &str, bytes: &[u8]) -> Result<String, JsError> {
+    to_json(&api::parse_route_bytes(file, bytes).map_err(err)?)
+}
+
+#[cfg(feature = "diagnose-module")]
 /// Parses a GPX track (`RouteOut` JSON, with its outline).
 #[wasm_bindgen]
 pub fn parse_gpx(file: &str, text: &str) -> Result<String, JsError> {

@@ -79,6 +79,34 @@ fn gpx_and_route_json_files_are_routes_too() {
     assert!(err.contains("not_a_track.gpx"), "{err}");
 }
 
+/// A logged drive is a route too: a synthetic i3 log (battery and ambient
+/// columns) and a TU Munich-style one (`;`, Latin-1, 10 Hz), ranked.
+#[test]
+fn logged_drives_are_routes_too() {
+    let tum = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("TripLike.csv");
+    let mut text = b"Time [s];Velocity [km/h];Elevation [m];Battery Temperature [\xb0C]\n".to_vec();
+    for k in 0..=6000 {
+        let t = k as f64 / 10.0;
+        text.extend(format!("{t:.1};{:.2};{:.1};20\n", 50.0 * (t / 600.0 * std::f64::consts::PI).sin().abs(), 500.0 + t / 60.0).into_bytes());
+    }
+    std::fs::write(&tum, text).unwrap();
+    let tum = tum.to_string_lossy().to_string();
+    let (code, out, err) = ecoroute(&["rank", "--vehicle", "i3-2014", "--weight", "1", "--json", "tests/e2e/fixtures/i3-udds-heater-2500w.csv", &tum]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let routes: Vec<&str> = v["ranking"].as_array().unwrap().iter().map(|r| r["route"].as_str().unwrap()).collect();
+    assert_eq!(routes.len(), 2, "{out}");
+    assert!(routes.contains(&"TripLike"), "{routes:?}");
+    let t: Vec<f64> = v["ranking"].as_array().unwrap().iter().map(|r| r["time_s"].as_f64().unwrap()).collect();
+    assert!(t.iter().any(|t| (t - 600.0).abs() < 1.0) && t.iter().any(|t| (t - 1368.0).abs() < 2.0), "{t:?}");
+    // A log with a bad cell: the message names its line and column.
+    let bad = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("bad-log.csv");
+    std::fs::write(&bad, "time_s,speed_kmh,throttle_pct\n0,0,1\n1,fast,2\n2,3,4\n").unwrap();
+    let (code, _, err) = ecoroute(&["simulate", "--vehicle", "i3-2014", "--route", &bad.to_string_lossy()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("bad-log.csv: line 3") && err.contains("speed_kmh") && err.contains("fast"), "{err}");
+}
+
 #[test]
 fn rank_orders_routes_by_the_weight() {
     let args = |w: &str| vec!["rank", "--vehicle", "camaro-bev", "--weight", w, "--json", "routes/thesis/town1.csv", "routes/thesis/bypass1.csv", "routes/cycles/udds.csv"].into_iter().map(String::from).collect::<Vec<_>>();

@@ -376,6 +376,19 @@ function addRoute(r) {
   state.routes.push(r);
 }
 
+/**
+ * A route CSV or route JSON; failing that, the file again as bytes to the on-demand module, which
+ * also reads a logged drive (a trip log of time, speed and elevation, any other columns, `;` or
+ * Latin-1 as loggers write them) and says which message is about the file when neither reads it.
+ */
+async function routeOrLog(f, text) {
+  try {
+    return call('parse_route', f.name, text);
+  } catch {
+    return callDiagnosis('parse_route_bytes', f.name, new Uint8Array(await f.arrayBuffer()));
+  }
+}
+
 async function uploadFiles(files) {
   clearError();
   const errors = [];
@@ -384,7 +397,7 @@ async function uploadFiles(files) {
     try {
       if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
       const text = await f.text();
-      const out = call('route_format', f.name, text) === 'gpx' ? await callDiagnosis('parse_gpx', f.name, text) : call('parse_route', f.name, text);
+      const out = call('route_format', f.name, text) === 'gpx' ? await callDiagnosis('parse_gpx', f.name, text) : await routeOrLog(f, text);
       const nodes = quantiseNodes(out.nodes);
       const name = out.name && out.name.trim() ? out.name : f.name.replace(/\.[^.]+$/, '');
       const built = await buildRoute({ kind: 'uploaded', name, nodes });
@@ -425,7 +438,7 @@ function renderRoutes() {
       el('div', { class: 'route-main' },
         nameInput,
         el('div', { class: 'muted', text: `${kind} · ${num(r.distance_m * u.dist.f, 2)} ${u.dist.name} · ${duration(r.time_s)} min · ${r.nodes.length} nodes` }),
-        r.notes && r.notes.length ? el('div', { class: 'muted small-text', text: r.notes.join(' ') }) : null),
+        r.notes && r.notes.length ? el('div', { class: 'muted small-text', text: r.notes.join('; ') }) : null),
       r.outline && r.outline.length > 1 ? outlineSvg(r.outline, r.name) : null,
       actions);
     list.append(li);

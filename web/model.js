@@ -114,5 +114,6 @@ export function wrapOnDemand(m) {
       return m.join_trips(S(files.map((f) => f.name)), new Uint32Array(files.map((f) => f.bytes.length)), data);
     },
     parse_gpx: (file, text) => J(m.parse_gpx(file, text)),
+    parse_route_bytes: (file, bytes) => J(m.parse_route_bytes(file, bytes)),
   };
 }

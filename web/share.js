@@ -9,7 +9,7 @@
 //   vehicle of its own. `dg.m` is the measured trip as the model's 1 Hz
 //   compact copy (`{f: file, n: name, s: speed cm/s, g: grade 0.01 %,
 //   b: battery 10 W, u: fuel 10 W}`, each delta-encoded as packNodes does;
-//   `b`/`u` left out when not measured; `a`: its mean ambient, 0.01 °C, when
+//   `b`/`u` left out when not measured; `a`: its mean ambient, °C, when
 //   logged) or, for a component table, its text
 //   (`{f, x}`). `dg.c` / `dg.v`: the calibration / validation trips, compact
 //   the same way (the page leaves them out when the link would exceed 16 KB).
@@ -115,7 +115,7 @@ function packTrip(t) {
   if (c.fuel_dw.length) w.u = deltas(c.fuel_dw);
   if (c.torque_dnm?.length) w.q = deltas(c.torque_dnm);
   if (c.engine_rpm?.length) w.r = deltas(c.engine_rpm);
-  if (Number.isInteger(c.ambient_centi_c)) w.a = c.ambient_centi_c;
+  if (Number.isFinite(c.ambient_c)) w.a = c.ambient_c;
   return w;
 }
 
@@ -137,11 +137,8 @@ function unpackTrip(p, where) {
     if (m !== n && !(m === 0 && key !== 'grade_cpct')) fail(`${where}.${key}: ${m} values for ${n} samples`);
   }
   if (!cols.battery_dw.length && !cols.fuel_dw.length) fail(`${where}: no energy channel (battery_dw or fuel_dw)`);
-  // The log's mean ambient, 0.01 °C (the model drives at that day's road load).
-  if (p.a !== undefined) {
-    if (!Number.isInteger(p.a)) fail(`${where}.ambient_centi_c: expected a whole number`);
-    cols.ambient_centi_c = numIn(p.a, `${where}.ambient_centi_c`, -8000, 8000);
-  }
+  // The log's mean ambient, °C (the model drives at that day's road load).
+  if (p.a !== undefined) cols.ambient_c = numIn(p.a, `${where}.ambient_c`, -80, 80);
   return { file, compact: { name, ...cols } };
 }
 

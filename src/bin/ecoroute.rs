@@ -253,7 +253,12 @@ fn vehicle(a: &Args) -> Result<Vehicle, Failure> {
 
 /// A route file: CSV (nodes or drive cycle), GPX track or route JSON.
 fn load_route(path: &str) -> Result<Route, Failure> {
-    Ok(ecoroute::api::parse_route_file(path, &read(path)?)?.route)
+    // Bytes, not text: a logged drive may be Latin-1 (each parser checks its own size limit).
+    let bytes = read_file(path)?;
+    if bytes.len() > measured::MAX_FILE_BYTES {
+        return Err(Error::input(path, format!("file is {} bytes; the limit is {}", bytes.len(), measured::MAX_FILE_BYTES)).into());
+    }
+    Ok(ecoroute::api::parse_route_bytes(path, &bytes)?.route)
 }
 
 fn options(a: &Args) -> SimOptions {

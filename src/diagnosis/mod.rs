@@ -235,6 +235,7 @@ pub enum Carry {
 /// and the second trip's noise band, ±%. `verdict` and its `ties` are the
 /// first trip's.
 pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct: f64, band_pct: f64, turned_wind: Option<TurnedWind>) -> (Option<Carry>, String) {
+    let (before_pct, after_pct) = (shown1(before_pct), shown1(after_pct));
     if EffectKind::from_name(verdict).is_none() {
         return (None, format!("no effect was fitted on the first trip; the second trip's gap is {before_pct:+.1} % (noise band ±{band_pct:.1} %)"));
     }
@@ -440,6 +441,12 @@ impl Adjusted {
     }
 }
 
+/// A percentage as text shows it to 0.1: rounded, and a value that rounds
+/// to zero as +0.0, not "−0.0" (a sign the figure does not have).
+fn shown1(x: f64) -> f64 {
+    (x * 10.0).round() / 10.0 + 0.0
+}
+
 fn gap_pct(measured: f64, simulated: f64) -> f64 {
     if measured.abs() > 0.0 {
         100.0 * (measured - simulated) / measured.abs()
@@ -521,8 +528,10 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
     let (chosen, verdict, reason) = match best {
         Some(c) => {
             let after = ranges.get(worst).map_or(0.0, |r| leg_gap(&c.heldout_sim, r));
+            // (shown as text to 0.1 %; the decisions below use the values themselves)
+            let (after_shown, gap_shown) = (shown1(after), shown1(gap_before_pct));
             if !calibrating && gap_before_pct.abs() > band && after.abs() > 0.5 * gap_before_pct.abs() {
-                (None, "unexplained".to_string(), format!("the best candidate, {}, leaves {after:+.1} % of a {gap_before_pct:+.1} % gap on held-out windows", c.name()))
+                (None, "unexplained".to_string(), format!("the best candidate, {}, leaves {after_shown:+.1} % of a {gap_shown:+.1} % gap on held-out windows", c.name()))
             } else {
                 // A pair is named by its member that is best alone.
                 let primary = c.params.iter().map(|p| p.effect).min_by(|a, b| {
@@ -541,11 +550,11 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
                     .collect();
                 let close: Vec<&str> = ties.iter().map(|e| e.name()).collect();
                 let tie = if close.is_empty() { String::new() } else { format!("; {} score{} within {:.0} % of it (hard to tell apart on this trip)", close.join(", "), if close.len() == 1 { "s" } else { "" }, 100.0 * RUNNER_UP_MARGIN) };
-                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after:+.1} % of the {gap_before_pct:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
+                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after_shown:+.1} % of the {gap_shown:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
             }
         }
-        None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("{the_gap} is {gap_before_pct:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", 100.0 * STRONG_IMPROVEMENT)),
-        None => (None, "unexplained".to_string(), format!("{the_gap} is {gap_before_pct:+.1} % but no candidate predicts held-out windows better than the model as it is")),
+        None if gap_before_pct.abs() <= band => (None, "none".to_string(), format!("{the_gap} is {:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", shown1(gap_before_pct), 100.0 * STRONG_IMPROVEMENT)),
+        None => (None, "unexplained".to_string(), format!("{the_gap} is {:+.1} % but no candidate predicts held-out windows better than the model as it is", shown1(gap_before_pct))),
     };
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
 }

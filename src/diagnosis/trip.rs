@@ -333,6 +333,43 @@ fn to_1hz(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {
 /// A log's samples are at most [`MAX_SAMPLE_GAP_S`] apart (the diagnosis
 /// would interpolate the speed across a longer gap), else an error naming
 /// the two samples.
+/// The trace the model drives for a measured trip: time from 0 s, speed
+/// and grade (from the elevation over [`GRADE_WINDOW_M`]) at 1 Hz (finer
+/// logs averaged per second, coarser ones as they are), standstill below
+/// [`STANDSTILL_MPS`]. At least 3 samples.
+fn driven_trace(trip: &MeasuredTrip) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let t0 = trip.time_s[0];
+    let t: Vec<f64> = trip.time_s.iter().map(|x| x - t0).collect();
+    let t_end = t[t.len() - 1];
+    let grade = trip.grade_series_pct(GRADE_WINDOW_M);
+    let median_dt = {
+        let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        d.sort_by(f64::total_cmp);
+        d[d.len() / 2]
+    };
+    let (rt, rv, rg) = if median_dt < 0.9 {
+        let grid: Vec<f64> = (0..=(t_end.floor() as usize)).map(|k| k as f64).collect();
+        (grid.clone(), to_1hz(&t, &trip.speed_mps, &grid), to_1hz(&t, &grade, &grid))
+    } else {
+        (t, trip.speed_mps.clone(), grade)
+    };
+    let rv: Vec<f64> = rv.into_iter().map(|s| if s < STANDSTILL_MPS { 0.0 } else { s }).collect();
+    (rt, rv, rg)
+}
+
+/// A measured trip as a route to compare (a logged drive uploaded in the
+/// route comparison): the route the diagnosis' model drives for it, so the
+/// two views drive the same trace. The energy channels are not needed.
+pub fn driven_route(trip: &MeasuredTrip) -> Result<Route> {
+    let n = trip.time_s.len();
+    if n < 3 {
+        return Err(Error::input(&trip.file, format!("a trip log needs at least 3 samples, got {n}")));
+    }
+    check_gaps(trip)?;
+    let (rt, rv, rg) = driven_trace(trip);
+    Route::from_cycle(trip.name.clone(), &rt, &rv, Some(&rg))
+}
+
 pub fn check_gaps(trip: &MeasuredTrip) -> Result<()> {
     match trip.time_s.windows(2).position(|w| w[1] - w[0] > MAX_SAMPLE_GAP_S) {
         Some(k) => {
@@ -375,21 +412,7 @@ impl TripData {
         notes.extend(trip.notes.iter().cloned());
         let t0 = trip.time_s[0];
         let t: Vec<f64> = trip.time_s.iter().map(|x| x - t0).collect();
-        let grade = trip.grade_series_pct(GRADE_WINDOW_M);
-        // The model drives the measured trace at 1 Hz (finer logs are
-        // averaged; coarser ones are used as they are).
-        let median_dt = {
-            let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-            d.sort_by(f64::total_cmp);
-            d[d.len() / 2]
-        };
-        let (rt, rv, rg) = if median_dt < 0.9 {
-            let grid: Vec<f64> = (0..=(t_end.floor() as usize)).map(|k| k as f64).collect();
-            (grid.clone(), to_1hz(&t, &trip.speed_mps, &grid), to_1hz(&t, &grade, &grid))
-        } else {
-            (t.clone(), trip.speed_mps.clone(), grade)
-        };
-        let rv: Vec<f64> = rv.into_iter().map(|s| if s < STANDSTILL_MPS { 0.0 } else { s }).collect();
+        let (rt, rv, rg) = driven_trace(trip);
         let route = Route::from_cycle(trip.name.clone(), &rt, &rv, Some(&rg))?;
         let cum_j = cumulative(&t, &power);
         // Windows over the span the model drives.

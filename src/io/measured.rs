@@ -165,15 +165,28 @@ pub fn text_from_bytes(bytes: &[u8]) -> (String, bool) {
 
 /// [`text_from_bytes`] then [`parse`], with a note when Latin-1 was assumed.
 pub fn parse_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
-    parse_bytes_with(file, bytes, true)
+    parse_bytes_with(file, bytes, Needs { speed: true, energy: true })
 }
 
-fn parse_bytes_with(file: &str, bytes: &[u8], need_speed: bool) -> Result<MeasuredTrip> {
+/// A logged drive read for its trace alone (uploaded as a route to
+/// compare): as [`parse_bytes`], but no energy channel is needed.
+pub fn parse_trace_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
+    parse_bytes_with(file, bytes, Needs { speed: true, energy: false })
+}
+
+/// Which columns a log must have besides the time.
+#[derive(Debug, Clone, Copy)]
+struct Needs {
+    speed: bool,
+    energy: bool,
+}
+
+fn parse_bytes_with(file: &str, bytes: &[u8], need: Needs) -> Result<MeasuredTrip> {
     if bytes.len() > MAX_FILE_BYTES {
         return Err(Error::input(file, format!("file is {} bytes; the limit is {MAX_FILE_BYTES}", bytes.len())));
     }
     let (text, latin1) = text_from_bytes(bytes);
-    let mut trip = parse_text(file, &text, need_speed)?;
+    let mut trip = parse_text(file, &text, need)?;
     if latin1 {
         trip.notes.insert(0, "the file is not valid UTF-8: read as Latin-1 (ISO 8859-1)".to_string());
     }
@@ -667,14 +680,14 @@ pub fn parse(file: &str, text: &str) -> Result<MeasuredTrip> {
     if text.len() > MAX_FILE_BYTES {
         return Err(Error::input(file, format!("file text is {} bytes; the limit is {MAX_FILE_BYTES}", text.len())));
     }
-    parse_text(file, text, true)
+    parse_text(file, text, Needs { speed: true, energy: true })
 }
 
 /// Parses the log half of a log + GPX track pair (see
 /// [`crate::io::track::with_track`]): as [`parse`], but the speed column may
 /// be missing (then `speed_mps` is empty and the track gives it).
 pub fn parse_log_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
-    parse_bytes_with(file, bytes, false)
+    parse_bytes_with(file, bytes, Needs { speed: false, energy: true })
 }
 
 /// A used column: its index in the row, header, quantity, conversion, values.
@@ -714,7 +727,8 @@ fn fill_gaps(v: &mut [f64]) -> bool {
     true
 }
 
-fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> {
+fn parse_text(file: &str, text: &str, need: Needs) -> Result<MeasuredTrip> {
+    let need_speed = need.speed;
     if text.contains('\0') {
         return Err(Error::input(file, "the file contains NUL bytes: a binary file or UTF-16 text, not a CSV text file (save it as UTF-8 or Latin-1 CSV)"));
     }
@@ -756,7 +770,7 @@ fn parse_text(file: &str, text: &str, need_speed: bool) -> Result<MeasuredTrip> 
                 })?;
                 split_cells(line, sep, &mut cells);
                 let headers: Vec<String> = cells.iter().map(|c| unquote(c)).collect();
-                slots = assign_columns(file, line_no, &headers, &mut notes, &mut ignored, need_speed)?;
+                slots = assign_columns(file, line_no, &headers, &mut notes, &mut ignored, need)?;
                 header = Some((line_no, sep, headers.len(), headers));
             }
             Some((_, sep, n_cells, headers)) => {
@@ -964,7 +978,7 @@ pub(crate) fn orient_motor_torque(time_s: &[f64], speed_mps: &[f64], tq: &mut [f
 
 /// Classifies the headers and picks the columns to read: the first of each
 /// quantity; checks that time, speed and an energy channel are there.
-fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Vec<String>, ignored: &mut Vec<String>, need_speed: bool) -> Result<Vec<Slot>> {
+fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Vec<String>, ignored: &mut Vec<String>, need: Needs) -> Result<Vec<Slot>> {
     let mut slots: Vec<Slot> = Vec::new();
     let mut rejected: Vec<String> = Vec::new();
     for (index, h) in headers.iter().enumerate() {
@@ -1026,10 +1040,10 @@ fn assign_columns(file: &str, line_no: usize, headers: &[String], notes: &mut Ve
     if !has(Q::Time) {
         missing.push("time (e.g. `time_s`, `Time [s]`)");
     }
-    if !has(Q::Speed) && need_speed {
+    if !has(Q::Speed) && need.speed {
         missing.push("speed (e.g. `speed_mps`, `speed_kmh`, `speed_mph`, `Velocity [km/h]`; or pair the log with a GPX track of the trip)");
     }
-    if !energy {
+    if !energy && need.energy {
         missing.push("an energy channel: battery power (`battery_power_kw`, `battery_power_w`), battery voltage and current (`battery_voltage_v` and `battery_current_a`, `Battery Voltage [V]` and `Battery Current [A]`) or fuel (`fuel_rate_gps`, `fuel_rate_ccps`, `fuel_power_kw`)");
     }
     if !missing.is_empty() {

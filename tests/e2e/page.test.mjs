@@ -109,6 +109,39 @@ test('the page loads and ranks the default comparison', async () => {
   await ctx.close();
 });
 
+test('a logged drive uploads as a route: a TU Munich-style log (; and Latin-1, 10 Hz) and a synthetic battery log, ranked', async (t) => {
+  // 10 minutes at 10 Hz, written as the TU Munich i3 logs are (`;`, Latin-1 `°`, a throttle column).
+  const rowsOut = ['Time [s];Velocity [km/h];Elevation [m];Battery Temperature [\u00b0C];Throttle [%]'];
+  for (let k = 0; k <= 6000; k++) {
+    const s = k / 10;
+    rowsOut.push(`${s.toFixed(1)};${(50 * Math.abs(Math.sin((s / 600) * Math.PI))).toFixed(2)};${(500 + s / 60).toFixed(1)};20;5`);
+  }
+  const file = path.join(ART, 'TripLike.csv');
+  fs.writeFileSync(file, Buffer.from(rowsOut.join('\n') + '\n', 'latin1'));
+  const ctx = await context();
+  const page = await open(ctx);
+  await page.setInputFiles('[data-testid=route-upload]', [file, TRIP]);
+  await page.waitForSelector('[data-testid=ranking] > [data-route="TripLike"]');
+  assert.equal(await errorText(page), '');
+  assert.equal((await names(page)).length, 4, 'two bundled routes and the two logs');
+  const list = await page.textContent('#route-list');
+  assert.match(list, /read as a trip log: its speed and the grade from its elevation \(over 150 m\) per second/);
+  assert.match(list, /the log's mean ambient temperature, [\d.]+ °C, is not part of a route/);
+  assert.match(list, /not valid UTF-8: read as Latin-1/);
+  const r = (await rows(page)).find((x) => x.route === 'TripLike');
+  t.diagnostic(`TripLike: ${JSON.stringify(r)}`);
+  assert.ok(Math.abs(minutes(r.time) - 600) < 1, r.time);
+  await shot(page, '03b-logged-drives');
+  // A log with a bad cell: the message names the file, the line and the column.
+  const bad = path.join(ART, 'bad-log.csv');
+  fs.writeFileSync(bad, 'time_s,speed_kmh,throttle_pct\n0,0,1\n1,fast,2\n2,3,4\n');
+  await page.setInputFiles('[data-testid=route-upload]', bad);
+  await page.waitForFunction(() => /bad-log\.csv: line 3/.test(document.querySelector('[data-testid=error]').textContent));
+  assert.match(await errorText(page), /speed_kmh.*fast/);
+  assert.equal((await names(page)).length, 4, 'the routes stay');
+  await ctx.close();
+});
+
 test('draw a route with the mouse, edit it afterwards', async () => {
   const ctx = await context();
   const page = await open(ctx);
@@ -569,7 +602,7 @@ test('a battery log and the GPX track of the same trip, chosen together, are dia
   for (const k of ['measured_kj', 'simulated_kj', 'gap_before_pct', 'gap_after_pct', 'where', 'effects', 'verdict_ties', 'noise_band_pct']) assert.ok(k in json, `report key ${k}`);
   const [trip] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=diag-download-trip]')]);
   const csv = fs.readFileSync(await trip.path(), 'utf8');
-  assert.match(csv, /^# name: battery log paired with a phone track\ntime_s,speed_mps,grade_pct,battery_power_kw\n0,/);
+  assert.match(csv, /^# name: battery log paired with a phone track\ntime_s,speed_mps,grade_pct,battery_power_kw,ambient_c\n0,/);
   assert.ok(csv.trim().split('\n').length > 1300, `${csv.split('\n').length} lines`);
   // The link carries the paired trip's 1 Hz copy: a fresh page gets the same verdict.
   const link = await shareUrl(page);
