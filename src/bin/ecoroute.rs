@@ -33,7 +33,8 @@ USAGE:
   (e.g. leaf-2013:unscaled); FILE is a vehicle JSON file.
   ROUTE/FILE is a route CSV: nodes (distance_m,speed_mps,grade_pct,idle_s) or
   a drive cycle (time_s,speed_mps[,grade_pct]); or a GPX track; or a route
-  JSON file (format ecoroute-route, as the page exports it).
+  JSON file (format ecoroute-route, as the page exports it); or a logged
+  drive (a trip log as `diagnose` reads it, driven at 1 Hz).
   ecoroute diagnose --vehicle ID|FILE --measured FILE [--track GPX]
                     [--calibrate FILE... [--calibrate-track GPX...]]
                     [--validate FILE [--validate-track GPX] [--way-back]] [--set KEY=VALUE]... [--json]
