@@ -79,6 +79,31 @@ fn gpx_and_route_json_files_are_routes_too() {
     assert!(err.contains("not_a_track.gpx"), "{err}");
 }
 
+/// A calibration saved once (`--save-calibration`) and used again
+/// (`--calibration`) gives the diagnosis of calibrating on the trip, byte for
+/// byte; it is refused for another vehicle, naming the file.
+#[test]
+fn a_saved_calibration_diagnoses_as_calibrating_again() {
+    let saved = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("i3-calibration.json");
+    let saved = saved.to_string_lossy().to_string();
+    let (cal, trip) = ("tests/e2e/fixtures/i3-hwfet-calibration.csv", "tests/e2e/fixtures/i3-udds-heater-2500w.csv");
+    let (code, out, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibrate", cal, "--save-calibration", &saved]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("calibrated 2014 BMW i3") && err.contains("saved to"), "{out} / {err}");
+    let (code, fitted, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibrate", cal, "--measured", trip, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, reused, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibration", &saved, "--measured", trip, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(fitted, reused);
+    assert!(reused.contains("\"verdict\": \"accessory_power\""));
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "leaf-2013", "--calibration", &saved, "--measured", trip]);
+    assert_eq!(code, 1);
+    assert!(err.contains("i3-calibration.json") && err.contains("another vehicle"), "{err}");
+    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibration", &saved, "--calibrate", cal, "--measured", trip]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not both"), "{err}");
+}
+
 /// A logged drive is a route too: a synthetic i3 log (battery and ambient
 /// columns) and a TU Munich-style one (`;`, Latin-1, 10 Hz), ranked.
 #[test]

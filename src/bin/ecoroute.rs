@@ -36,14 +36,18 @@ USAGE:
   JSON file (format ecoroute-route, as the page exports it); or a logged
   drive (a trip log as `diagnose` reads it, driven at 1 Hz).
   ecoroute diagnose --vehicle ID|FILE --measured FILE [--track GPX]
-                    [--calibrate FILE... [--calibrate-track GPX...]]
+                    [--calibrate FILE... [--calibrate-track GPX...] | --calibration SAVED]
+                    [--save-calibration SAVED]
                     [--validate FILE [--validate-track GPX] [--way-back]] [--set KEY=VALUE]... [--json]
 
   diagnose compares a measured trip (CSV: time_s, speed, optional grade or
   elevation, and battery power/voltage+current or fuel rate) with the model
   driving the same trace, and finds which unmodelled effect explains the gap;
   --calibrate first fits the vehicle on another trip of the same car (several
-  files, or the flag repeated: on those trips joined end to end),
+  files, or the flag repeated: on those trips joined end to end);
+  --save-calibration writes what it fitted to SAVED (JSON; without --measured
+  it only calibrates), and --calibration SAVED uses it instead of fitting
+  again (for the vehicle it was fitted for);
   --validate carries the fitted effect to a second trip; with --way-back that
   trip is the same road driven the other way, and the two are also fitted
   together (one tyre or drag factor for both, a headwind turning round),
@@ -128,6 +132,9 @@ struct Args {
     validate: Option<String>,
     /// Calibration trips (several are joined end to end).
     calibrate: Vec<String>,
+    /// A saved calibration (JSON of `CalibratedState`) to use, and where to save one.
+    calibration: Option<String>,
+    save_calibration: Option<String>,
     /// GPX tracks paired with the measured, calibration and validation logs.
     track: Option<String>,
     calibrate_track: Vec<String>,
@@ -172,6 +179,8 @@ fn run() -> Result<(), Failure> {
             Long("validate") => a.validate = Some(p.value()?.to_string_lossy().to_string()),
             // One or more files (`--calibrate A.csv B.csv`, a shell glob), or the flag repeated.
             Long("calibrate") => a.calibrate.extend(p.values()?.map(|v| v.to_string_lossy().to_string())),
+            Long("calibration") => a.calibration = Some(p.value()?.to_string_lossy().to_string()),
+            Long("save-calibration") => a.save_calibration = Some(p.value()?.to_string_lossy().to_string()),
             Long("track") => a.track = Some(p.value()?.to_string_lossy().to_string()),
             Long("calibrate-track") => a.calibrate_track.extend(p.values()?.map(|v| v.to_string_lossy().to_string())),
             Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
@@ -384,7 +393,15 @@ fn measured_from(path: &str, bytes: &[u8], track: Option<&str>) -> Result<Measur
 
 fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     let v = vehicle(a)?;
-    let path = a.measured.as_deref().ok_or_else(|| Failure::Usage("diagnose needs --measured FILE".into()))?;
+    if a.measured.is_none() && (a.save_calibration.is_none() || a.calibrate.is_empty()) {
+        return Err(Failure::Usage("diagnose needs --measured FILE (or --calibrate FILE... with --save-calibration SAVED, to calibrate only)".into()));
+    }
+    if a.calibration.is_some() && !a.calibrate.is_empty() {
+        return Err(Failure::Usage("--calibration SAVED is a calibration already fitted: give it or --calibrate FILE..., not both".into()));
+    }
+    if a.save_calibration.is_some() && a.calibrate.is_empty() {
+        return Err(Failure::Usage("--save-calibration SAVED writes what --calibrate FILE... fits: give --calibrate too".into()));
+    }
     let mut adj = Adjusted::new(&v);
     let mut calibration = None;
     if a.validate_track.is_some() && a.validate.is_none() {
@@ -403,9 +420,26 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     if !a.calibrate.is_empty() {
         let trips = a.calibrate.iter().enumerate().map(|(k, c)| read_measured(c, a.calibrate_track.get(k).map(String::as_str))).collect::<Result<Vec<_>, _>>()?;
         let (cal_adj, cal) = diagnosis::calibrate(&v, &diagnosis::trip::join_for_calibration(&trips)?)?;
+        if let Some(out) = &a.save_calibration {
+            let state = diagnosis::calibrated::CalibratedState::of(&v, &cal_adj, &cal);
+            std::fs::write(out, serde_json::to_string_pretty(&state).expect("serializable") + "\n").map_err(|e| Error::input(out, format!("cannot write the calibration: {e}")))?;
+            // On stderr: with --json, stdout is the diagnosis alone.
+            eprintln!("ecoroute: calibration on {} saved to {out} (for {})", cal.trip, v.name);
+        }
         adj = cal_adj;
         calibration = Some(cal);
     }
+    if let Some(saved) = &a.calibration {
+        let text = read(saved)?;
+        let state: diagnosis::calibrated::CalibratedState = serde_json::from_str(&text).map_err(|e| Error::line(saved, e.line(), format!("not a saved calibration (as --save-calibration writes it): {e}")))?;
+        adj = state.rebuild(&v, saved)?;
+        calibration = Some(state.report);
+    }
+    let Some(path) = a.measured.as_deref() else {
+        let c = calibration.as_ref().expect("calibrated above");
+        say!("calibrated {} on {}: gap {:+.1} % -> {:+.1} %", v.name, c.trip, c.gap_before_pct, c.gap_after_pct);
+        return Ok(());
+    };
     let bytes = read_file(path)?;
     let text = measured::text_from_bytes(&bytes).0;
     if a.track.is_none() && table::looks_like_table(&text) {
