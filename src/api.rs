@@ -91,7 +91,7 @@ pub fn parse_log_route(file: &str, bytes: &[u8]) -> Result<RouteOut> {
         "read as a trip log: its speed{} per second, as the diagnosis drives it; the log's energy channels are not used here (diagnose it to compare them)",
         if trip.elevation_m.is_some() { " and the grade from its elevation (over 150 m)" } else if trip.grade_pct.is_some() { " and grade" } else { ", on the flat (no elevation or grade column)" }
     )];
-    if let Some(t) = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64).filter(|t| t.is_finite()) {
+    if let Some(t) = trip.mean_ambient_c() {
         notes.push(format!("the log's mean ambient temperature, {t:.1} °C, is not part of a route: set the vehicle's ambient temperature (`glider.ambient_c`; the page's Ambient temperature) to drive at that day's road load"));
     }
     // How the trace was read; what the parser said about energy channels
@@ -356,9 +356,9 @@ pub struct DiagnoseRequest {
     /// bundled cycles), matched by file name without directory and `.csv`.
     #[serde(default)]
     pub routes: Vec<NamedText>,
-    /// A calibration as its result (`diagnosis::calibrated`), used when no
-    /// calibration trip is given: a share link carries it when the trip
-    /// itself would make the link too long.
+    /// A calibration as its result (`diagnosis::calibrated`), as a share
+    /// link carries it: used for the vehicle it was fitted for (with or
+    /// without the calibration trip), else the trip is calibrated on again.
     #[serde(default)]
     pub calibrated: Option<crate::diagnosis::calibrated::CalibratedState>,
 }
@@ -555,7 +555,9 @@ pub struct OtherCompacts {
     /// A trip whose 1 Hz copy could not be made: (slot, message).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub compact_errors: Vec<(String, String)>,
-    /// The calibration as its result, for a link that cannot carry its trip.
+    /// The calibration as its result, for the share link (which uses it
+    /// instead of fitting the trip's 1 Hz copy again, or of the trip itself
+    /// when that does not fit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub calibrated: Option<crate::diagnosis::calibrated::CalibratedState>,
 }

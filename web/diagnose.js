@@ -449,7 +449,7 @@ export class DiagnosisView {
       at.append(el('span', { class: 'file-name', text: item.file }));
       if (slot === 'measured' && this.source !== 'upload') at.append(el('span', { class: 'muted', text: this.source === 'link' ? ' (the 1 Hz copy in the link)' : ' (the 1 Hz copy saved in this browser)' }));
       const constantsOnly = slot === 'calibrate' && !item.bytes;
-      if (constantsOnly) at.append(el('span', { class: 'muted', dataset: { testid: 'calibrate-constants-only' }, text: ` (its fitted constants only, from the ${this.source === 'link' ? 'link' : 'saved state'}: upload the trip to add trips to it or to calibrate another vehicle)` }));
+      if (constantsOnly) at.append(el('span', { class: 'muted', dataset: { testid: 'calibrate-constants-only' }, text: ` (its fitted constants only${this.source === 'link' ? ', from the link' : ''}: upload the trip to add trips to it or to calibrate another vehicle)` }));
       at.append(' ', el('button', { type: 'button', class: 'small', 'aria-label': `Remove ${item.file}`, onclick: () => this.remove(slot) }, 'Remove'));
       if (slot === 'calibrate' && !constantsOnly) at.append(' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'calibrate-add' }, onclick: () => $('#diag-calibrate-add-file').click() }, 'Add a trip'));
     }

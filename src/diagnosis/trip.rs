@@ -427,7 +427,7 @@ impl TripData {
         let measured_j: Vec<f64> = edges_s.windows(2).map(|w| interp(&t, &cum_j, w[1]) - interp(&t, &cum_j, w[0])).collect();
         let fold = (0..measured_j.len()).map(|w| (w / BLOCK_WINDOWS) % N_FOLDS).collect();
         let weight = window_weights(&measured_j);
-        let mean_ambient_c = trip.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64).filter(|t| t.is_finite());
+        let mean_ambient_c = trip.mean_ambient_c();
         if let Some(t) = mean_ambient_c {
             let (rho, rr) = crate::glider::ambient_factors(t);
             let (lo, hi) = crate::glider::AMBIENT_RANGE_C;

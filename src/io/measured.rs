@@ -728,7 +728,6 @@ fn fill_gaps(v: &mut [f64]) -> bool {
 }
 
 fn parse_text(file: &str, text: &str, need: Needs) -> Result<MeasuredTrip> {
-    let need_speed = need.speed;
     if text.contains('\0') {
         return Err(Error::input(file, "the file contains NUL bytes: a binary file or UTF-16 text, not a CSV text file (save it as UTF-8 or Latin-1 CSV)"));
     }
@@ -873,7 +872,7 @@ fn parse_text(file: &str, text: &str, need: Needs) -> Result<MeasuredTrip> {
     // Speed: small negative noise clamped.
     let (mut speed_mps, speed_header, speed_conv) = match take(Q::Speed) {
         Some(c) => c,
-        None if !need_speed => (Vec::new(), String::new(), Conv { scale: 1.0, offset: 0.0, unit: "m/s", fuel: None }),
+        None if !need.speed => (Vec::new(), String::new(), Conv { scale: 1.0, offset: 0.0, unit: "m/s", fuel: None }),
         None => return Err(Error::input(file, "internal: no speed column")),
     };
     let (mut clamped, mut lowest) = (0usize, 0.0f64);
@@ -1193,6 +1192,12 @@ impl MeasuredTrip {
             x.push(x[k - 1] + 0.5 * (v[k - 1] + v[k]) * (t[k] - t[k - 1]));
         }
         x
+    }
+
+    /// The mean of the ambient column, °C, if the log has one: the model
+    /// drives a trip at that day's road load (`glider::Glider::at_ambient`).
+    pub fn mean_ambient_c(&self) -> Option<f64> {
+        self.ambient_c.as_ref().map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64).filter(|t| t.is_finite())
     }
 
     /// Grade at each sample, %: the grade column if present, else from
