@@ -48,7 +48,9 @@ fn withheld_effect_check_quick_set_with_the_way_back() {
 /// 84 %, its tyres and headwind traded with each other on steady routes
 /// under the elevation's drift; the Camry at 50 %, because the thesis'
 /// engine model follows the synthetic engine's fuel too loosely for effects
-/// of a few per cent of the fuel to show.
+/// of a few per cent of the fuel to show. The target is above the check's
+/// ceiling: any classifier on the same windows and noise reaches 85.9 %
+/// (`diagnosis::separability`, 88.6 % with perfect sensors).
 #[test]
 #[ignore]
 fn withheld_effect_identification_meets_the_90_pct_target() {
@@ -330,4 +332,32 @@ fn real_trips_never_give_nan_and_name_the_file_in_errors() {
     let camry = Vehicle::from_spec(&presets::preset("camry-2018").unwrap()).unwrap();
     let e = diagnosis::diagnose(&Adjusted::new(&camry), &t, None).unwrap_err().to_string();
     assert!(e.contains("TripB26.csv") && e.contains("fuel"), "{e}");
+}
+
+/// The ceiling any classifier has on the check's trips
+/// (`diagnosis::separability`), on the quick set's i3 trips: a 2.5 kW
+/// heater on UDDS stands far out of the noise and is told from every rival;
+/// on the steady HWFET, tyres and a headwind are nearly the same force, and
+/// under the elevation's drift even a classifier that knew the noise could
+/// not always tell them apart (docs/diagnosis.md, *What any classifier could
+/// reach*). Without noise, the model's own version of each effect fits the
+/// generator's best.
+#[test]
+fn the_check_ceiling_separates_a_heater_but_not_tyres_from_a_headwind_on_the_highway() {
+    use ecoroute::diagnosis::separability;
+    let cases = separability::run(&["i3-2014"], 1.0, true, 0).unwrap();
+    assert_eq!(cases.len(), 3 * 5, "{cases:#?}");
+    for c in &cases {
+        for p in [c.p_found, c.p_beats_hardest, c.ceiling, c.independent] {
+            assert!((0.0..=1.0).contains(&p), "{c:?}");
+        }
+        assert!(c.ceiling <= c.p_found && c.independent <= c.ceiling + 1e-12, "{c:?}");
+        assert_eq!(c.noise_free_best.as_deref(), Some(c.injected.as_str()), "{c:?}");
+    }
+    let find = |route: &str, effect: &str| cases.iter().find(|c| c.route == route && c.injected == effect).unwrap_or_else(|| panic!("{route} {effect}"));
+    let heater = find("EPA UDDS (Urban Dynamometer Driving Schedule)", "accessory_power");
+    assert!(heater.ceiling > 0.99 && heater.signal_z > 10.0, "{heater:?}");
+    let tyres = find("EPA HWFET (Highway Fuel Economy Test)", "rolling_resistance");
+    assert!(tyres.ceiling < 0.9, "{tyres:?}");
+    assert!(matches!(tyres.hardest_rival.as_deref(), Some("headwind" | "aero_drag")), "{tyres:?}");
 }

@@ -86,6 +86,12 @@ fn errors(obs: &dyn Observer, sim: &[f64], s: Subset) -> Vec<f64> {
     }
 }
 
+/// Σ weighted squared error of `sim` on all observations (whitened when
+/// the observer has a drift noise model).
+pub fn sse_all(obs: &dyn Observer, sim: &[f64]) -> f64 {
+    sse(obs, sim, Subset::All)
+}
+
 fn sse(obs: &dyn Observer, sim: &[f64], s: Subset) -> f64 {
     if obs.noise().is_some() {
         return errors(obs, sim, s).iter().sum();

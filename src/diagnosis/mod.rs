@@ -28,6 +28,7 @@ pub mod effects;
 pub mod fit;
 pub mod noise;
 pub mod out_and_back;
+pub mod separability;
 pub mod shaft;
 pub mod table;
 pub mod trip;
