@@ -40,7 +40,8 @@ const SERIES = { measured: '#1d2430', model: '#1b6ac9', corrected: '#d9480f' };
 const kwh = (kj) => kj / 3600;
 /** A number without a “-0” when it rounds to zero. */
 const fix = (v, d) => { const t = num(v, d); return /^-0(\.0*)?$/.test(t) ? t.slice(1) : t; };
-const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${v > 0 && !/^0(\.0*)?$/.test(t) ? '+' : ''}${t} %`; };
+/** A signed percentage as the Rust texts show it: a gap that rounds to zero is “+0.0 %”. */
+const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${t.startsWith('-') ? '' : '+'}${t} %`; };
 
 /** Digits for `magnitude ± uncertainty`: two significant digits of the uncertainty. */
 function digitsFor(mag, unc) {

@@ -3,7 +3,7 @@
 
 use std::process::ExitCode;
 
-use ecoroute::diagnosis::{self, table, Adjusted};
+use ecoroute::diagnosis::{self, shown1, table, Adjusted};
 use ecoroute::io::measured::{self, MeasuredTrip};
 use ecoroute::io::route_csv;
 use ecoroute::rank::{rank, Objective};
@@ -437,7 +437,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     }
     let Some(path) = a.measured.as_deref() else {
         let c = calibration.as_ref().expect("calibrated above");
-        say!("calibrated {} on {}: gap {:+.1} % -> {:+.1} %", v.name, c.trip, c.gap_before_pct, c.gap_after_pct);
+        say!("calibrated {} on {}: gap {:+.1} % -> {:+.1} %", v.name, c.trip, shown1(c.gap_before_pct), shown1(c.gap_after_pct));
         return Ok(());
     };
     let bytes = read_file(path)?;
@@ -485,7 +485,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
         // Stages apply in turn: an effect fitted again acts on top of its first fit.
         let list: Vec<String> = c.effects.iter().enumerate().map(|(i, p)| format!("{} {} {}{}{}", p.name, diagnosis::magnitude_text(p.magnitude), p.unit, if p.at_bound { " (at bound)" } else { "" }, if c.effects[..i].iter().any(|q| q.name == p.name) { " on top of the first" } else { "" })).collect();
         let closing = c.closing_w.map_or(String::new(), |w| format!(", its mean power error kept as {w:+.0} W"));
-        say!("  calibrated on {}: {}{closing} (gap {:+.1} % -> {:+.1} %)", c.trip, if list.is_empty() { "no change".to_string() } else { list.join(", ") }, c.gap_before_pct, c.gap_after_pct);
+        say!("  calibrated on {}: {}{closing} (gap {:+.1} % -> {:+.1} %)", c.trip, if list.is_empty() { "no change".to_string() } else { list.join(", ") }, shown1(c.gap_before_pct), shown1(c.gap_after_pct));
         if let Some(sh) = &c.shaft_effects {
             let list: Vec<String> = sh.iter().map(|p| format!("{} {} {}", p.name, diagnosis::magnitude_text(p.magnitude), p.unit)).collect();
             say!("  for the split at the motor shaft (its torque): {}", list.join(", "));
@@ -494,7 +494,7 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
             say!("    calibration trip: {n}");
         }
     }
-    say!("  measured {:.0} kJ, model {:.0} kJ: gap {:+.1} % (measured − model)/measured", d.measured_kj, d.simulated_kj, d.gap_before_pct);
+    say!("  measured {:.0} kJ, model {:.0} kJ: gap {:+.1} % (measured − model)/measured", d.measured_kj, d.simulated_kj, shown1(d.gap_before_pct));
     say!("\n  where the gap is (share of it, %):");
     let mut last = String::new();
     for s in &d.where_ {
@@ -506,8 +506,8 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     }
     if let Some(s) = &d.shaft {
         say!("\n  split at the motor shaft (the log's motor torque):");
-        say!("   road side, {}: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.road.compared, s.road.measured_kj, s.road.simulated_kj, s.road.gap_before_pct, s.road.gap_after_pct, s.road.verdict, s.road.verdict_reason);
-        say!("   powertrain side, {} on the measured shaft power: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.powertrain.compared, s.powertrain.measured_kj, s.powertrain.simulated_kj, s.powertrain.gap_before_pct, s.powertrain.gap_after_pct, s.powertrain.verdict, s.powertrain.verdict_reason);
+        say!("   road side, {}: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.road.compared, s.road.measured_kj, s.road.simulated_kj, shown1(s.road.gap_before_pct), shown1(s.road.gap_after_pct), s.road.verdict, s.road.verdict_reason);
+        say!("   powertrain side, {} on the measured shaft power: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.powertrain.compared, s.powertrain.measured_kj, s.powertrain.simulated_kj, shown1(s.powertrain.gap_before_pct), shown1(s.powertrain.gap_after_pct), s.powertrain.verdict, s.powertrain.verdict_reason);
         say!("   of the battery gap: road side {:+.0} kJ, powertrain side {:+.0} kJ", s.road_part_kj, s.powertrain_part_kj);
     }
     print_verdict(&d.verdict, &d.verdict_reason, &d.effects);
@@ -517,9 +517,9 @@ fn cmd_diagnose(a: &Args) -> Result<(), Failure> {
     if !d.verdict_params.is_empty() {
         say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {}", p.name, p.text())).collect::<Vec<_>>().join(", "));
     }
-    say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", d.gap_before_pct, d.gap_after_pct);
+    say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", shown1(d.gap_before_pct), shown1(d.gap_after_pct));
     if let Some(val) = &d.validation {
-        say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, val.gap_before_pct, val.gap_after_pct);
+        say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, shown1(val.gap_before_pct), shown1(val.gap_after_pct));
         say!("     {}", val.carry_text);
         if let Some(j) = &val.out_and_back {
             say!("     {}", j.text);
@@ -580,7 +580,7 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
     }
     for c in &r.calibrations {
         let list: Vec<String> = c.effects.iter().map(|p| format!("{} {}", p.name, diagnosis::magnitude_text(p.magnitude))).collect();
-        say!("calibration on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, list.join(", "), c.gap_before_pct, c.gap_after_pct);
+        say!("calibration on {}: {} (gap {:+.1} % -> {:+.1} %)", c.trip, list.join(", "), shown1(c.gap_before_pct), shown1(c.gap_after_pct));
     }
     say!("\n{} trips at noise level {noise}{}\n", r.cases.len(), if a.way_back { ", each with its way back, the two fitted together" } else { "" });
     say!("{}", r.confusion_markdown());

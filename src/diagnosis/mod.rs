@@ -242,6 +242,7 @@ pub fn carry_reading(verdict: &str, ties: &[String], before_pct: f64, after_pct:
     }
     let (carry, mut text) = carry_reading_plain(verdict, ties, before_pct, after_pct, band_pct);
     if let Some(TurnedWind { headwind_mps: w, gap_after_pct: g }) = turned_wind {
+        let (w, g) = (shown1(w), shown1(g));
         let verdict = if g.abs() <= band_pct {
             "within the band: a wind that turned explains the second trip"
         } else if g.abs() < 0.5 * before_pct.abs() {
@@ -444,7 +445,7 @@ impl Adjusted {
 
 /// A percentage as text shows it to 0.1: rounded, and a value that rounds
 /// to zero as +0.0, not "−0.0" (a sign the figure does not have).
-fn shown1(x: f64) -> f64 {
+pub fn shown1(x: f64) -> f64 {
     (x * 10.0).round() / 10.0 + 0.0
 }
 

@@ -15,7 +15,7 @@ use serde::Serialize;
 use super::effects::EffectKind;
 use super::fit::Observer;
 use super::noise::DriftNoise;
-use super::{chosen_effects, effect_reports, fuel_kj, gap_pct, select_with, Adjusted, ParamReport, TripData, RUNNER_UP_MARGIN};
+use super::{chosen_effects, effect_reports, fuel_kj, gap_pct, select_with, shown1, Adjusted, ParamReport, TripData, RUNNER_UP_MARGIN};
 use crate::vehicle::Vehicle;
 
 /// What the two legs say together.
@@ -122,7 +122,7 @@ pub fn fit(adj: &Adjusted, out: &TripData, back: &TripData) -> OutAndBack {
             })
             .collect();
         let tie = if ties.is_empty() { String::new() } else { format!("; {} score{} within {:.0} % of it", ties.join(", "), if ties.len() == 1 { "s" } else { "" }, 100.0 * RUNNER_UP_MARGIN) };
-        format!("{}: on held-out windows the first trip's gap goes from {out_gap_before_pct:+.1} % to {out_gap_after_pct:+.1} %, the second's from {back_gap_before_pct:+.1} % to {back_gap_after_pct:+.1} %{tie}", named.join(" and "))
+        format!("{}: on held-out windows the first trip's gap goes from {:+.1} % to {:+.1} %, the second's from {:+.1} % to {:+.1} %{tie}", named.join(" and "), shown1(out_gap_before_pct), shown1(out_gap_after_pct), shown1(back_gap_before_pct), shown1(back_gap_after_pct))
     };
     let text = format!("fitted together as one road out and back (one magnitude for both, a headwind turning round), the two trips say {said}");
     OutAndBack { verdict: sel.verdict.clone(), params, ties, reason: sel.reason.clone(), gap_before_pct: leg_gap(&legs.measured, base), gap_after_pct, out_gap_before_pct, back_gap_before_pct, out_gap_after_pct, back_gap_after_pct, text }
