@@ -289,6 +289,32 @@ fn real_i3_summer_calibration_transfers_within_5_pct() {
     }
 }
 
+/// Why the summer-transfer target cannot be met from these logs
+/// (docs/diagnosis.md, status): TripA15 and TripA16 are roughly the same
+/// road driven the other way an hour later, in the rain, and the car drew
+/// 1.38 times as much on A16. Calibrated on any one summer trip, the model
+/// puts A16 at 1.100–1.105 times A15 (measured 2026-12-22), while both
+/// within 5 % needs 1.25–1.53: the car's constants scale both legs alike,
+/// and what parts them (a wind, by the out-and-back fit below) is not in
+/// the logs.
+#[test]
+fn real_i3_no_one_calibration_fits_both_rainy_summer_legs_within_5_pct() {
+    let (Some(a15), Some(a16)) = (tum("TripA15"), tum("TripA16")) else { return };
+    let m15 = diagnosis::diagnose(&Adjusted::new(&i3()), &a15, None).unwrap().measured_kj;
+    let m16 = diagnosis::diagnose(&Adjusted::new(&i3()), &a16, None).unwrap().measured_kj;
+    let measured = m16 / m15;
+    let (lo, hi) = (measured * 0.95 / 1.05, measured * 1.05 / 0.95);
+    assert!(measured > 1.3, "measured A16 / A15 {measured:.3}");
+    for c in ["TripA15", "TripA16", "TripA22", "TripA26"] {
+        let (adj, _) = diagnosis::calibrate(&i3(), &tum(c).unwrap()).unwrap();
+        let s15 = diagnosis::diagnose(&adj, &a15, None).unwrap().simulated_kj;
+        let s16 = diagnosis::diagnose(&adj, &a16, None).unwrap().simulated_kj;
+        let model = s16 / s15;
+        println!("calibrated on {c}: model A16 / A15 {model:.3}, measured {measured:.3} (both within 5 % needs {lo:.3}–{hi:.3})");
+        assert!(model < lo, "calibrated on {c}: the model's A16 / A15 is {model:.3}, within what both legs within 5 % need ({lo:.3}–{hi:.3}): the transfer target may be reachable now");
+    }
+}
+
 /// The summer pair TripA15 / TripA16 (an hour apart, roughly the reverse
 /// road), fitted together as out and back: measured 2026-12-21, a headwind
 /// of −2.86 ± 0.67 m/s on A15 (calibrated on A22) and −3.22 ± 1.23 m/s (on
