@@ -327,3 +327,22 @@ fn diagnose_calibrates_on_several_trips_joined() {
     assert_ne!(code, 0);
     assert!(err.contains(&format!("{}: samples 51 and 52 (t = 50 s and 200 s) are 150 s apart", gap.display())), "{err}");
 }
+
+/// `diagnose-check --ceiling`: the check's trips, and how many of them any
+/// classifier could name right next to what the diagnosis named; only on
+/// the standard logs.
+#[test]
+fn diagnose_check_prints_the_ceiling_next_to_the_diagnosis() {
+    let (code, out, err) = ecoroute(&["diagnose-check", "--quick", "--ceiling"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("| vehicle | injected | trips | ceiling (any classifier) | named by the diagnosis |"), "{out}");
+    for row in ["| i3-2014 | accessory_power | 3 |", "| camry-2018 | cold_start | 3 |"] {
+        assert!(out.contains(row), "{row} missing:\n{out}");
+    }
+    let all = out.lines().find(|l| l.starts_with("all: ceiling ")).expect("a line for all trips");
+    let pct: f64 = all["all: ceiling ".len()..].split(' ').next().unwrap().parse().unwrap();
+    assert!((0.0..=100.0).contains(&pct), "{all}");
+    let (code, _, err) = ecoroute(&["diagnose-check", "--quick", "--ceiling", "--way-back"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--ceiling is computed on the check's standard logs"), "{err}");
+}

@@ -62,7 +62,7 @@ USAGE:
                     writes the paired trip as the CSV that diagnose reads
   ecoroute synth --vehicle ID --route FILE [--inject NAME=VALUE] [--noise LEVEL] [--torque]
                  [--engine-speed] [--seed N]
-  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--engine-speed] [--way-back] [--json]
+  ecoroute diagnose-check [--quick] [--noise LEVEL] [--torque] [--engine-speed] [--way-back] [--ceiling] [--json]
 
   synth writes a synthetic measured trip (CSV) of a BEV or conventional preset
   driving ROUTE, from an independent forward-facing 10 Hz simulation, with one
@@ -80,7 +80,10 @@ USAGE:
   gap at the motor shaft; with --engine-speed the Camry's logs also have the
   engine speed, which the model's engine then runs at; with --way-back each
   trip is also driven back (a headwind turned round) and the two are
-  diagnosed together.
+  diagnosed together; with --ceiling it also prints how many of the trips
+  any classifier could name right, seeing the same windows with the same
+  calibrated model and noise (docs/diagnosis.md, \"What any classifier could
+  reach\"; the standard logs only).
   W: 0 ranks by time only, 1 by energy only.
   --set overrides a vehicle field by its JSON path, e.g. --set accessory_w=1500
   or --set glider.mass_kg=2300.
@@ -142,6 +145,8 @@ struct Args {
     /// The --validate trip is the same road driven the other way.
     way_back: bool,
     quick: bool,
+    /// diagnose-check also prints the ceiling any classifier has on its trips.
+    ceiling: bool,
     torque: bool,
     engine_speed: bool,
     noise: Option<f64>,
@@ -186,6 +191,7 @@ fn run() -> Result<(), Failure> {
             Long("validate-track") => a.validate_track = Some(p.value()?.to_string_lossy().to_string()),
             Long("way-back") => a.way_back = true,
             Long("quick") => a.quick = true,
+            Long("ceiling") => a.ceiling = true,
             Long("torque") => a.torque = true,
             Long("engine-speed") => a.engine_speed = true,
             Long("inject") => a.inject = Some(p.value()?.to_string_lossy().to_string()),
@@ -573,9 +579,17 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
         Ok(s) => s.trim().parse().map_err(|_| Error::input(SEED_OFFSET, format!("expected a whole number of at least 0, got `{s}`")))?,
     };
     let logs = diagnosis::check::Logs { motor_torque: a.torque, engine_speed: a.engine_speed, way_back: a.way_back };
-    let r = diagnosis::check::run_with(&["i3-2014", "camry-2018"], noise, a.quick, offset, logs)?;
+    if a.ceiling && logs != diagnosis::check::Logs::default() {
+        return Err(Failure::Usage("--ceiling is computed on the check's standard logs: leave out --torque, --engine-speed and --way-back".into()));
+    }
+    const CARS: [&str; 2] = ["i3-2014", "camry-2018"];
+    let r = diagnosis::check::run_with(&CARS, noise, a.quick, offset, logs)?;
+    let ceiling = if a.ceiling { Some(diagnosis::separability::run(&CARS, noise, a.quick, offset)?) } else { None };
     if a.json {
-        say!("{}", serde_json::to_string_pretty(&r).expect("serializable"));
+        match &ceiling {
+            Some(c) => say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "check": r, "ceiling": c })).expect("serializable")),
+            None => say!("{}", serde_json::to_string_pretty(&r).expect("serializable")),
+        }
         return Ok(());
     }
     for c in &r.calibrations {
@@ -590,6 +604,10 @@ fn cmd_diagnose_check(a: &Args) -> Result<(), Failure> {
     say!("none: {:.1} % of trips without (target >= 90 %)", r.none_pct);
     say!("median magnitude error: {:.1} % (target <= 20 %)", r.median_magnitude_error_pct);
     say!("median held-out gap: {:.2} % before, {:.2} % after; median ratio after/before {:.2} (target <= 0.33)", r.median_gap_before_pct, r.median_gap_after_pct, r.median_gap_ratio);
+    if let Some(c) = &ceiling {
+        say!("\nthe ceiling: how many of these trips any classifier could name right, seeing the same windows with the same calibrated model and noise\n");
+        say!("{}", diagnosis::separability::markdown(c, &r.cases));
+    }
     Ok(())
 }
 

@@ -235,6 +235,38 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> 
     Ok(out)
 }
 
+/// The ceiling by car and effect, next to what the diagnosis named on the
+/// same trips (`method`, the check's cases of the same seeds and noise), as
+/// a markdown table, then one line per car and one for all.
+pub fn markdown(cases: &[CaseSeparability], method: &[super::check::CaseResult]) -> String {
+    use std::collections::BTreeMap;
+    use std::fmt::Write;
+    let named = |v: &str, inj: Option<&str>| method.iter().filter(|c| c.vehicle == v && c.injected != "none" && inj.map_or(true, |i| c.injected == i) && c.identified == c.injected).count();
+    let mut groups: BTreeMap<(&str, &str), Vec<&CaseSeparability>> = BTreeMap::new();
+    for c in cases {
+        groups.entry((c.vehicle.as_str(), c.injected.as_str())).or_default().push(c);
+    }
+    let own = |cs: &[&CaseSeparability]| cs.iter().filter(|c| c.noise_free_best.as_deref() == Some(c.injected.as_str())).count();
+    let mut out = String::from("| vehicle | injected | trips | ceiling (any classifier) | named by the diagnosis | best fitted by its own candidate without noise |\n|---|---|---|---|---|---|\n");
+    for ((v, inj), cs) in &groups {
+        let ce: f64 = cs.iter().map(|c| c.ceiling).sum();
+        let _ = writeln!(out, "| {v} | {inj} | {} | {ce:.1} ({:.0} %) | {} | {} |", cs.len(), 100.0 * ce / cs.len() as f64, named(v, Some(inj)), own(cs));
+    }
+    let mut cars: Vec<&str> = cases.iter().map(|c| c.vehicle.as_str()).collect();
+    cars.dedup();
+    out.push('\n');
+    for v in cars {
+        let cs: Vec<&CaseSeparability> = cases.iter().filter(|c| c.vehicle == v).collect();
+        let ce: f64 = cs.iter().map(|c| c.ceiling).sum();
+        let _ = writeln!(out, "{v}: ceiling {ce:.1} of {} trips with an effect ({:.1} %), the diagnosis named {}; best fitted by its own candidate without noise: {}", cs.len(), 100.0 * ce / cs.len().max(1) as f64, named(v, None), own(&cs));
+    }
+    let all: Vec<&CaseSeparability> = cases.iter().collect();
+    let ce: f64 = cases.iter().map(|c| c.ceiling).sum();
+    let n_named = method.iter().filter(|c| c.injected != "none" && c.identified == c.injected).count();
+    let _ = write!(out, "all: ceiling {:.1} % of {} trips with an effect (the diagnosis {:.1} %; target >= 90 %); best fitted by its own candidate without noise: {}", 100.0 * ce / cases.len().max(1) as f64, cases.len(), 100.0 * n_named as f64 / cases.len().max(1) as f64, own(&all));
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
