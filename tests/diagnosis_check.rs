@@ -300,16 +300,13 @@ fn real_i3_summer_calibration_transfers_within_5_pct() {
 #[test]
 fn real_i3_no_one_calibration_fits_both_rainy_summer_legs_within_5_pct() {
     let (Some(a15), Some(a16)) = (tum("TripA15"), tum("TripA16")) else { return };
-    let m15 = diagnosis::diagnose(&Adjusted::new(&i3()), &a15, None).unwrap().measured_kj;
-    let m16 = diagnosis::diagnose(&Adjusted::new(&i3()), &a16, None).unwrap().measured_kj;
-    let measured = m16 / m15;
-    let (lo, hi) = (measured * 0.95 / 1.05, measured * 1.05 / 0.95);
-    assert!(measured > 1.3, "measured A16 / A15 {measured:.3}");
     for c in ["TripA15", "TripA16", "TripA22", "TripA26"] {
         let (adj, _) = diagnosis::calibrate(&i3(), &tum(c).unwrap()).unwrap();
-        let s15 = diagnosis::diagnose(&adj, &a15, None).unwrap().simulated_kj;
-        let s16 = diagnosis::diagnose(&adj, &a16, None).unwrap().simulated_kj;
-        let model = s16 / s15;
+        let (d15, d16) = (diagnosis::diagnose(&adj, &a15, None).unwrap(), diagnosis::diagnose(&adj, &a16, None).unwrap());
+        let measured = d16.measured_kj / d15.measured_kj;
+        let (lo, hi) = (measured * 0.95 / 1.05, measured * 1.05 / 0.95);
+        assert!(measured > 1.3, "measured A16 / A15 {measured:.3}");
+        let model = d16.simulated_kj / d15.simulated_kj;
         println!("calibrated on {c}: model A16 / A15 {model:.3}, measured {measured:.3} (both within 5 % needs {lo:.3}–{hi:.3})");
         assert!(model < lo, "calibrated on {c}: the model's A16 / A15 is {model:.3}, within what both legs within 5 % need ({lo:.3}–{hi:.3}): the transfer target may be reachable now");
     }

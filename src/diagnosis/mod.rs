@@ -492,15 +492,8 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
         .map(|(k, r)| (k, leg_gap(&base.full_sim, r), trip_band_pct(adj.noise_gap_pct, r.len())))
         .max_by(|a, b| (a.1.abs() / a.2).total_cmp(&(b.1.abs() / b.2)))
         .unwrap_or((0, 0.0, trip_band_pct(adj.noise_gap_pct, n)));
-    let mut singles: Vec<Candidate> = effects::candidates(v)
+    let mut singles: Vec<Candidate> = offered(adj, fuel_kj, calibrating)
         .into_iter()
-        .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
-        .filter(|e| calibrating || (!e.is_calibration_only() && !adj.fixed.contains(e)))
-        .filter(|e| !calibrating || !e.is_road_load())
-        // A cold start is the state of one trip's engine, not a constant of
-        // the car: carried into the calibration it would add warm-up fuel to
-        // every trip diagnosed with it.
-        .filter(|e| !calibrating || *e != EffectKind::ColdStart)
         .map(|e| fit::fit_single(obs, v, e, e.bounds(v, fuel_kj), e.neutral(v)))
         .collect();
     let lambda = if calibrating { CALIBRATION_LAMBDA } else { fit::LAMBDA_PER_PARAM };
@@ -559,6 +552,24 @@ fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, calibrating: bo
         None => (None, "unexplained".to_string(), format!("{the_gap} is {:+.1} % but no candidate predicts held-out windows better than the model as it is", shown1(gap_before_pct))),
     };
     Selection { baseline: base, ranked, chosen, verdict, reason, gap_before_pct, ties, band_pct: band }
+}
+
+/// The single effects a diagnosis (or, `calibrating`, a calibration) of a
+/// trip fits for `adj`'s vehicle: a cold start and fuel cut-off only with
+/// fuel in the comparison; a diagnosis never a constant the calibration
+/// fixed or one only a calibration fits; a calibration no road load and no
+/// cold start.
+fn offered(adj: &Adjusted, fuel_kj: f64, calibrating: bool) -> Vec<EffectKind> {
+    effects::candidates(&adj.vehicle)
+        .into_iter()
+        .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel_kj <= 0.0))
+        .filter(|e| calibrating || (!e.is_calibration_only() && !adj.fixed.contains(e)))
+        .filter(|e| !calibrating || !e.is_road_load())
+        // A cold start is the state of one trip's engine, not a constant of
+        // the car: carried into the calibration it would add warm-up fuel to
+        // every trip diagnosed with it.
+        .filter(|e| !calibrating || *e != EffectKind::ColdStart)
+        .collect()
 }
 
 /// The verdict and its ties as effects (`none` and `unexplained` are none).

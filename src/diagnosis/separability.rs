@@ -37,10 +37,10 @@
 use serde::Serialize;
 
 use super::check::{calibration_target, case_car, case_seed, injections, targets};
-use super::effects::{self, EffectKind};
+use super::effects::EffectKind;
 use super::fit::{self, Observer};
 use super::noise::DriftNoise;
-use super::{calibrate, fuel_kj, prepared, Adjusted, WithFixed};
+use super::{calibrate, fuel_kj, offered, prepared, Adjusted, WithFixed};
 use crate::error::Result;
 use crate::io::measured;
 use crate::synth::{self, Injection, Noise, SynthCar};
@@ -128,6 +128,9 @@ impl Observer for Given<'_> {
     fn noise(&self) -> Option<&DriftNoise> {
         self.inner.noise()
     }
+    fn restarts(&self) -> &[usize] {
+        self.inner.restarts()
+    }
 }
 
 /// Whitened weighted squared distance between two window series on `obs`.
@@ -154,10 +157,8 @@ pub fn case(adj: &Adjusted, id: &str, route: &str, injected: EffectKind, with: &
     // The noise-free trip: the model plus the effect's own signal Δ.
     let clean: Vec<f64> = (0..mw.len()).map(|i| mw[i] + (dw.measured_j[i] - mw[i]) - (d0.measured_j[i] - m0[i])).collect();
     let p = Given { inner: &ow, measured: clean };
-    let fits: Vec<(EffectKind, f64, Vec<f64>)> = effects::candidates(v)
+    let fits: Vec<(EffectKind, f64, Vec<f64>)> = offered(adj, fuel, false)
         .into_iter()
-        .filter(|e| !(matches!(e, EffectKind::ColdStart | EffectKind::FuelCutoff) && fuel <= 0.0))
-        .filter(|e| !e.is_calibration_only() && !adj.fixed.contains(e))
         .map(|e| {
             let c = fit::fit_single(&p, v, e, e.bounds(v, fuel), e.neutral(v));
             let sse = fit::sse_all(&p, &c.full_sim);
@@ -195,15 +196,6 @@ pub fn case(adj: &Adjusted, id: &str, route: &str, injected: EffectKind, with: &
     }))
 }
 
-/// The check's trips without their effect, same seed: the same car on the
-/// same day (a cold start: the same cold day with the engine warm).
-fn without_injection(car: &SynthCar, inj: Injection) -> SynthCar {
-    match inj {
-        Injection::ColdStart { ambient_c } => SynthCar { ambient_c: Some(ambient_c), ..car.clone() },
-        _ => car.clone(),
-    }
-}
-
 /// Every trip with an effect of the check (as `check::run_with` with the
 /// standard logs) and its separability.
 pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> Result<Vec<CaseSeparability>> {
@@ -224,8 +216,7 @@ pub fn run(vehicle_ids: &[&str], noise_level: f64, quick: bool, offset: u64) -> 
                 let Some(kind) = EffectKind::from_name(inj.name()) else { continue };
                 let c = case_car(&car, bev, inj);
                 let st = synth::generate(&c, &target, inj, noise, seed);
-                let s0 = synth::generate(&without_injection(&c, inj), &target, Injection::None, noise, seed);
-                let (mw, m0) = (measured::parse(&st.name, &st.csv)?, measured::parse(&s0.name, &s0.csv)?);
+                let (mw, m0) = (measured::parse(&st.name, &st.csv)?, measured::parse(&st.name, &st.csv_without)?);
                 if let Some(r) = case(&adj, id, &target.name, kind, &mw, &m0)? {
                     out.push(r);
                 }

@@ -205,6 +205,9 @@ pub struct SynthTrip {
     /// conventional: Σ fuel flow·1 s·density·LHV), J, and the same trip without the injection (same seed).
     pub energy_j: f64,
     pub energy_without_j: f64,
+    /// The "measured" CSV of that same trip without the injection (same
+    /// seed: the same sensor noise), which `energy_without_j` is read from.
+    pub csv_without: String,
 }
 
 /// The true side of a trip: the 10 Hz trace and the energy ledger.
@@ -263,7 +266,7 @@ pub fn try_generate(car: &SynthCar, target: &Target, injection: Injection, noise
         _ => drive::run(car, target, Injection::None, seed),
     };
     let (csv, energy_j) = measured(car, &with, noise, seed);
-    let (_, energy_without_j) = measured(car, &without, noise, seed);
+    let (csv_without, energy_without_j) = measured(car, &without, noise, seed);
     let truth_magnitude = match injection {
         Injection::ColdStart { .. } => Some((with.ledger.source_j - without.ledger.source_j) / 1000.0),
         other => other.magnitude(),
@@ -275,6 +278,7 @@ pub fn try_generate(car: &SynthCar, target: &Target, injection: Injection, noise
         truth_magnitude,
         energy_j,
         energy_without_j,
+        csv_without,
     })
 }
 
