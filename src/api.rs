@@ -394,9 +394,8 @@ pub struct CompactTrip {
     pub engine_rpm: Vec<i64>,
     /// The log's mean ambient temperature, °C, if it has one, as it is (one
     /// number): the model drives at that day's road load
-    /// (`TripData::mean_ambient_c`), so without it a link's diagnosis of a
-    /// winter trip ran at 20 °C (TripB16: the model 8 % lower than from the
-    /// upload).
+    /// (`TripData::mean_ambient_c`), so a link's diagnosis of a winter trip
+    /// runs at the upload's temperature, not at 20 °C.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ambient_c: Option<f64>,
 }

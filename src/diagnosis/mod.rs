@@ -852,16 +852,13 @@ pub const DISCREPANCY_RIDGE: f64 = 1e-3;
 /// two folds and scored on the third, as every candidate is). Any held-out
 /// gain keeps it: its worth is less in the error (on the i3 the elevation
 /// noise dominates the windows) than in the shape it removes from every
-/// later residual — the speed-dependent mismatch that made rolling
-/// resistance look like headwind. A 5 % threshold dropped it for the i3.
+/// later residual, a speed-dependent mismatch that looks like an effect.
 pub const DISCREPANCY_MIN_GAIN: f64 = 0.0;
 /// A term of the discrepancy is fitted only where the calibration trip
 /// exercises it in at least this many windows (two of its folds' 60 s
 /// blocks). A term seen in a few windows is fitted to their noise, and the
-/// cross-validation cannot see what it does elsewhere: calibrated on a
-/// synthetic HWFET (a standstill at each end), the standstill term came out
-/// at +40 kW, and a UDDS without an effect diagnosed with it idled at 46 kW
-/// of fuel against the car's 10 kW (gap −22 % instead of +2.5 %).
+/// cross-validation cannot see what it does elsewhere (e.g. a highway
+/// drive's standstill term, from a stop at each end, applied to a city trip).
 pub const DISCREPANCY_MIN_SUPPORT_WINDOWS: usize = 2 * trip::BLOCK_WINDOWS;
 
 /// Fits the discrepancy term to the calibrated model's residual on its
@@ -916,13 +913,10 @@ fn fit_discrepancy(data: &TripData, adj: &Adjusted) -> Option<(Discrepancy, Vec<
 }
 
 /// A calibration constant at a bound that no car reaches says the trip holds
-/// something the car's constants cannot carry: TripA15 (a tailwind, by its
-/// way back an hour later) puts the i3's motor loss factor at its floor,
-/// 0.02, and every other summer trip is then 4–20 % above the model; the
-/// ANL HWFET puts the Camry's engine friction at its floor, 0.3, and the
-/// UDDS then idles too low. A driveline loss of zero (a coast-down's road
-/// load already holds the driveline's drag) and a regen fraction of 0 or 1
-/// are cars, not warnings.
+/// something the car's constants cannot carry (a wind, a load), which the
+/// calibration would take to every later trip. A driveline loss of zero (a
+/// coast-down's road load already holds the driveline's drag) and a regen
+/// fraction of 0 or 1 are cars, not warnings.
 fn bound_note(params: &[ParamReport]) -> Option<String> {
     let plausible = |p: &ParamReport| p.name == EffectKind::DrivelineLoss.name() || p.name == EffectKind::RegenFraction.name();
     let at: Vec<String> = params.iter().filter(|p| p.at_bound && !plausible(p)).map(|p| format!("{} at {} {}", p.name, magnitude_text(p.magnitude), p.unit)).collect();
@@ -936,12 +930,11 @@ fn bound_note(params: &[ParamReport]) -> Option<String> {
 
 /// When no discrepancy term predicts the calibration trip's held-out
 /// windows better, what the calibrated model still misses there on the
-/// whole is a bias that every later trip would carry (TripA26's
-/// calibration left +2.4 % of its own trip, and TripA22 +5.4 %, where
-/// the constant takes it to +3.5 %): it is kept as the term's constant
-/// alone, a power, so that the calibration reproduces its own trip's
-/// energy. Returns the term and the windows' held-out predictions (the
-/// constant fitted without each window's fold), as `fit_discrepancy` does.
+/// whole is a bias that every later trip would carry: it is kept as the
+/// term's constant alone, a power, so that the calibration reproduces its
+/// own trip's energy. Returns the term and the windows' held-out
+/// predictions (the constant fitted without each window's fold), as
+/// `fit_discrepancy` does.
 fn closing_power(data: &TripData, adj: &Adjusted) -> (Discrepancy, Vec<f64>) {
     let (trace, e) = data.step_energies(&adj.vehicle, &adj.post);
     let sim = data.windows_from_steps(&trace, &e);
@@ -982,12 +975,9 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     // (Table 3-4's standard motor, Table 3-9's engine; 4.4 shows the Leaf's
     // motor far better than the standard coefficients), fitted jointly.
     let constants = powertrain_constants(v);
-    // (With a motor torque, starting the whole-gap calibration from the
-    // split's constants, each fitted on what it governs, was tried: 4 of 12
-    // summer transfers within 5 % instead of 3, but on the generator's i3
-    // with the torque logged 60.6 % identified instead of 63.3 %, tyres
-    // 6/18 instead of 11/18, headwind magnitudes 17 % off instead of 5 %:
-    // not adopted. The split keeps its own constants, `adj.shaft`.)
+    // The split at the motor shaft keeps its own constants (`adj.shaft`);
+    // the whole-gap calibration does not start from them, which costs the
+    // synthetic check more than it gains on real trips (docs/decisions.md).
     let shaft_cal = shaft::calibrate(trip, &data, &Adjusted::new(v));
     if constants.len() == 2 {
         let wrapped = WithFixed { inner: &data, post: Vec::new() };

@@ -5,8 +5,7 @@
 //! errors are correlated from window to window and partly cancel over a
 //! stretch, so a plain sum of squares counts them as if every window were
 //! wrong on its own — and they are then the largest part of a BEV's window
-//! residual (on the synthetic i3 trips, replacing the logged elevation by
-//! the true one raised the identification from 79 % to 94 %).
+//! residual (docs/diagnosis.md, "What limits the check now").
 //!
 //! [`DriftNoise`] models a window's residual as
 //! `d(t_end) − d(t_start) + w`: `d` a drift (an Ornstein–Uhlenbeck process

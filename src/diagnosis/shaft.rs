@@ -256,10 +256,8 @@ pub struct Combined {
 /// front of the shaft) and is in the held-out gap, but never the verdict:
 /// in front of the shaft the whole-gap fit, with its calibration's
 /// discrepancy term, drift whitening and noise band, tells road effects
-/// apart better (on the generator's i3 with the torque logged, letting the
-/// road side give the verdict called 7 of 18 headwind trips and 5 of 18
-/// tyre trips right, against 15 and 11 for the whole-gap fit). None when
-/// the powertrain side chose nothing: the whole-gap diagnosis stands.
+/// apart better (docs/decisions.md). None when the powertrain side chose
+/// nothing: the whole-gap diagnosis stands.
 pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selection, pt: &Selection) -> Option<Combined> {
     pt.chosen?;
     let sides: Vec<(&Selection, &ShaftSide)> = [(pt, &sp.powertrain), (road, &sp.road)].into_iter().filter(|(sel, _)| sel.chosen.is_some()).collect();

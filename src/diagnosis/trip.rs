@@ -26,10 +26,9 @@ pub const N_FOLDS: usize = 3;
 pub const GRADE_WINDOW_M: f64 = 150.0;
 /// Spread of a window's measured − model energy, for the fit's weights
 /// (1/variance): RELATIVE_SIGMA × the window's energy plus a floor of
-/// FLOOR_SIGMA × the mean window energy. Relative weighting (0.1) was tried
-/// and rejected: it favours the low-power windows so much that calibrations
-/// left 8–19 % of the net energy unmatched on the TU Munich trips and the
-/// synthetic check got worse; the windows are weighted equally.
+/// FLOOR_SIGMA × the mean window energy. The windows are weighted equally:
+/// a relative weight favours the low-power windows, and a calibration then
+/// leaves the trip's net energy unmatched (docs/decisions.md).
 pub const RELATIVE_SIGMA: f64 = 0.0;
 pub const FLOOR_SIGMA: f64 = 0.1;
 /// Longest gap between two samples the diagnosis bridges, s: over a longer
@@ -57,12 +56,8 @@ pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &
 ///   coefficients and the coast-down split do not follow;
 /// - a standstill indicator: what the car draws at rest apart from that
 ///   constant (an automatic's converter drag in Drive, another idle speed or
-///   load than the thesis' 0.8 kW at 600 rpm, 3.3.7.4). Without it the
-///   calibrated Camry idled 16 % above the synthetic car on a UDDS (its
-///   accessory load, fitted on the whole drive, also runs at rest): 374 kJ
-///   of 2,321 kJ at standstill, 50 kJ with it; the Camry's check went from
-///   39 to 42 of 90 (development seeds) and 40 to 44 (check seeds), the
-///   i3's from 72 to 73 (development);
+///   load than the thesis' 0.8 kW at 600 rpm, 3.3.7.4), which the accessory
+///   load fitted on the whole drive would otherwise also run at rest;
 /// - the positive and negative power to move the car on the flat, and the
 ///   square of the positive one: load-dependent losses;
 /// - the change per second of the model's channel power and of its positive
@@ -70,8 +65,7 @@ pub const DISCREPANCY_GROUPS: [&[&[usize]]; 4] = [&[STEADY], &[STEADY, DELAY], &
 ///   change of demand with a delay (driver, engine and converter inertia,
 ///   the sensor's own lag), which the backward model's 1 Hz steps do not
 ///   have; summed over a window it is the delay × the change of power
-///   across it (on the synthetic Camry's calibration drive the channel
-///   power's change alone takes the held-out window error from 29 to 25 kJ);
+///   across it;
 /// - the inertial power a⁺·v and a⁻·v (per kg) and a braking indicator:
 ///   what the powertrain does in transients and in overrun that the
 ///   steady-state maps miss (overrun fuel, converter slip).
@@ -115,22 +109,12 @@ mod unlimited {
 }
 
 /// Fuel energy a joule of a PHEV's battery terminal energy is counted as,
-/// when both are logged. Summed one to one (as before), the compared energy
-/// swung with every step the model's hybrid control (3.4) gave to the
-/// engine instead of the motor: a wheel joule costs about 1/0.31 J of fuel
-/// by the engine (η_thermo 0.43, Table 3-10, less about a quarter of it to
-/// friction at part load, then the transmission's 0.95) and 1/0.87 J of
-/// battery energy by the motor (motor and inverter about 0.90, battery about
-/// 0.97), so moving it from one to the other changed fuel + battery by about
-/// 2.1 J. Weighted by their ratio, 0.87/0.31 ≈ 3, it changes by about
-/// nothing (the ECMS equivalence factor's reasoning). Measured on the
-/// model's own 10 Hz trips of three PHEV presets (camaro-phev, volt-2012,
-/// insight-2010) on UDDS, US06 and HWFET, without an effect and with each of
-/// four injected (docs/diagnosis.md): the per-second averaging of a 10 Hz
-/// log moves a few engine starts, which summed one to one left the
-/// camaro-phev's own UDDS 3.4 % off and called `mass`, and its US06 with a
-/// 2 kW load `unexplained`; the right effect or `none` in 24 of 45 summed,
-/// 39 of 45 weighted (`examples/phev_own_trips`).
+/// when both are logged. A wheel joule costs about 1/0.31 J of fuel by the
+/// engine (η_thermo 0.43, Table 3-10, less part-load friction and the
+/// transmission) and 1/0.87 J of battery energy by the motor, so weighted by
+/// their ratio, 0.87/0.31 ≈ 3 (the ECMS equivalence factor's reasoning), the
+/// compared energy hardly moves when the hybrid control (3.4) shifts a step
+/// from one machine to the other (figures: docs/diagnosis.md).
 pub const PHEV_BATTERY_FUEL_EQUIVALENT: f64 = 3.0;
 
 /// A PHEV's fuel and battery power as one fuel-equivalent power, W.
