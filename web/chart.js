@@ -1,7 +1,8 @@
 // SVG charts. Data arrives as column arrays already in display units; the
 // chart scales and draws, it never computes model quantities.
 
-import { svg, el, num } from './dom.js';
+import { svg, el } from './dom.js';
+import { num } from './text.js';
 
 function niceStep(range, ticks) {
   const raw = range / Math.max(1, ticks);

@@ -3,56 +3,21 @@
 // from the model's answer; this file converts units for display and adds up
 // the per-window energies to plot them cumulatively.
 
-import { el, clear, $, num, duration, download } from './dom.js';
+import { el, clear, $, download } from './dom.js';
+import { num, duration, kwh, fix, pct, DIAG_GROUPS as GROUPS, DIAG_CHANNELS as CHANNELS, MODE_WORDS, T, DIAG as D } from './text.js';
+import { MAX_UPLOAD } from './state.js';
 import { lineChart } from './chart.js';
-
-const MAX_UPLOAD = 50 * 1024 * 1024;
+import { EFFECT_WORDS, paramText, looksLikeTable, isTrack } from './rust-copies.js';
 
 /** A chosen file's bytes, refused over MAX_UPLOAD. */
 async function readUpload(f) {
-  if (f.size > MAX_UPLOAD) throw new Error(`${f.name}: the file is ${(f.size / 1048576).toFixed(1)} MB; at most 50 MB.`);
+  if (f.size > MAX_UPLOAD) throw new Error(T.tooLarge(f));
   return { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) };
 }
 const MAX_TABLE_SHARED = 200_000; // characters of a component table a link may carry (share.js checks the same)
 
-/** Display words for the model's effect names (the model reports the names). */
-const EFFECT_WORDS = {
-  accessory_power: 'a constant extra accessory load (heating, A/C, other consumers)',
-  mass: 'extra mass (payload, passengers, equipment)',
-  aero_drag: 'aerodynamic drag different from the coast-down coefficients',
-  headwind: 'a constant headwind or tailwind',
-  rolling_resistance: 'rolling resistance different from the coast-down coefficients (tyres, road, cold)',
-  regen_fraction: 'a different share of braking recovered by the motor',
-  motor_efficiency: 'motor and inverter losses different from the model',
-  driveline_loss: 'driveline and transmission losses different from the model',
-  battery_resistance: 'a different battery internal resistance (cold or aged battery)',
-  cold_start: 'warm-up fuel of an engine started cold',
-  fuel_cutoff: 'deceleration fuel cut-off the model does not do',
-  engine_efficiency: 'an engine more or less efficient at load than the model',
-  engine_friction: 'engine friction different from the model',
-};
-const GROUPS = { regime: 'Driving regime', speed: 'Speed', acceleration: 'Acceleration', grade: 'Grade', mode: 'Hybrid mode', distance: 'Distance along the trip' };
-// The thesis' three PHEV modes (3.4.4.3, Fig 3-24), as the where table names them.
-const MODES = { cd: 'CD (the battery alone)', engine_loading: 'Engine Loading (the engine also charges)', engine_efficiency: 'Engine Efficiency (the motor balances the engine)' };
-const CHANNELS = { battery: 'battery terminal energy', fuel: 'fuel energy', fuel_and_battery: 'fuel-equivalent energy (fuel + 3 × battery)' };
+const MODES = MODE_WORDS.where;
 const SERIES = { measured: '#1d2430', model: '#1b6ac9', corrected: '#d9480f' };
-
-const kwh = (kj) => kj / 3600;
-/** A number without a “-0” when it rounds to zero. */
-const fix = (v, d) => { const t = num(v, d); return /^-0(\.0*)?$/.test(t) ? t.slice(1) : t; };
-/** A signed percentage as the Rust texts show it: a gap that rounds to zero is “+0.0 %”. */
-const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${t.startsWith('-') ? '' : '+'}${t} %`; };
-
-/** Digits for `magnitude ± uncertainty`: two significant digits of the uncertainty. */
-function digitsFor(mag, unc) {
-  const ref = Number.isFinite(unc) && unc > 0 ? unc : Math.abs(mag);
-  if (!(ref > 0)) return 2;
-  return Math.max(0, Math.min(4, 1 - Math.floor(Math.log10(ref))));
-}
-function paramText(p) {
-  const d = digitsFor(p.magnitude, p.uncertainty);
-  return `${fix(p.magnitude, d)} ± ${num(p.uncertainty, d)} ${p.unit}`;
-}
 
 /** Appends the nodes that are there (sections may be left out). */
 function add(box, ...kids) { box.append(...kids.flat().filter(Boolean)); }
@@ -149,10 +114,7 @@ export class DiagnosisView {
     this.d.clearError();
     let item;
     try {
-      const isTrack = (x) => /\.gpx$/i.test(x.name) || new TextDecoder().decode(x.bytes.subarray(0, 512)).includes('<gpx');
-      const several = (n) => slot === 'calibrate'
-        ? `${n} files chosen: choose trip files of the same car (CSV, joined for the calibration), or one log and its GPX track.`
-        : `${n} files chosen: choose one trip file, or a log and its GPX track.`;
+      const several = (n) => D.severalFiles(n, slot === 'calibrate');
       if (files.length > 2 && slot !== 'calibrate') throw new Error(several(files.length));
       const all = await Promise.all(files.map(readUpload));
       const tracks = all.filter(isTrack);
@@ -162,7 +124,7 @@ export class DiagnosisView {
         item = { file: all.map((x) => x.name).join(' + '), bytes: new TextEncoder().encode(text) };
       } else {
         if (all.length > 2) throw new Error(several(all.length));
-        if (tracks.length !== 1) throw new Error(`${all.map((x) => x.name).join(' and ')}: two files pair only as a log (CSV) and the GPX track of the same trip.`);
+        if (tracks.length !== 1) throw new Error(D.notAPair(all.map((x) => x.name)));
         const [track, log] = isTrack(all[0]) ? all : [all[1], all[0]];
         const text = await this.d.callDiagnosis('pair_track', log.name, log.bytes, track.name, track.bytes);
         item = { file: `${log.name} + ${track.name}`, bytes: new TextEncoder().encode(text) };
@@ -242,7 +204,7 @@ export class DiagnosisView {
     } catch (e) {
       this.failure = e.message;
       this.render();
-      this.d.showError(`${what}: its measured trip could not be read: ${e.message}`);
+      this.d.showError(D.tripUnreadable(what, e.message));
       return false;
     }
     if (shared.stopped) {
@@ -297,13 +259,13 @@ export class DiagnosisView {
       // The model makes the calibration and validation trips' compact copies (for the share link) with the diagnosis.
       for (const slot of ['calibrate', 'validate']) if (next[slot] && !compacts[slot]) compacts[slot] = res[`${slot}_compact`] || null;
       for (const [slot, msg] of res.compact_errors || []) {
-        if (next[slot] && !compacts[slot]) notes.push(`The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${msg}).`);
+        if (next[slot] && !compacts[slot]) notes.push(D.noCompact(slot, msg));
       }
-      if (res.kind === 'table' && next.validate) notes.push('A component table is diagnosed on its own rows: the validation trip is not used.');
+      if (res.kind === 'table' && next.validate) notes.push(D.tableNoValidation);
     } catch (e) {
       if (seq !== this.seq) return false;
       const named = slots.some((k) => next[k] && e.message.includes(next[k].file));
-      const msg = named ? e.message : `${next.measured.file}: ${e.message}`;
+      const msg = named ? e.message : T.inFile(next.measured.file, e.message);
       this.setBusy(false);
       if (keepOnError) {
         // A file that could not be diagnosed is not taken: what was shown stays.
@@ -313,7 +275,7 @@ export class DiagnosisView {
       }
       // Keep the trip (and its last compact copy) so another vehicle can be tried and the link still carries it.
       Object.assign(this, { inputs: next, source, result: null, failure: msg, stopped: false, compacts: this.keptCompacts(next), compactNotes: [], ranFor: JSON.stringify(vehicle) });
-      this.d.showError(what ? `${what}: the diagnosis could not be run: ${msg}` : msg);
+      this.d.showError(what ? D.notRun(what, msg) : msg);
       this.render();
       this.d.persist();
       this.keepTrips(this.seq, vehicle);
@@ -396,9 +358,9 @@ export class DiagnosisView {
     if (on) box.dataset.state = 'busy';
     const status = clear($('#diag-status'));
     if (on) {
-      status.append(`Diagnosing ${file} for ${this.d.vehicleName()}… `);
+      status.append(D.diagnosing(file, this.d.vehicleName()));
       // Without workers the model runs on the page's own thread: nothing could take the click.
-      if (this.d.canStop()) status.append(el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-stop' }, onclick: () => this.stop() }, 'Stop'));
+      if (this.d.canStop()) status.append(el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-stop' }, onclick: () => this.stop() }, D.stop));
     }
     // A first trip: the box says it is coming instead of asking for one.
     if (on && !this.inputs.measured) this.render();
@@ -418,22 +380,22 @@ export class DiagnosisView {
     const box = clear($('#diagnosis'));
     if (!this.busy) box.dataset.state = this.result ? 'done' : this.stopped ? 'stopped' : this.failure ? 'error' : 'empty';
     if (!this.inputs.measured && this.busy && this.running) {
-      add(box, el('p', { class: 'muted', text: `Diagnosing ${this.running.next.measured.file}: the result appears here.` }));
+      add(box, el('p', { class: 'muted', text: D.resultComing(this.running.next.measured.file) }));
       return;
     }
     if (!this.inputs.measured) {
-      add(box, el('p', { class: 'muted', text: 'Upload a measured trip to see where the model and the car disagree, and which unmodelled effect explains the gap. The trip is diagnosed for the vehicle selected under Vehicle.' }));
+      add(box, el('p', { class: 'muted', text: D.empty }));
       return;
     }
     if (!this.result && this.stopped) {
-      add(box, el('p', {}, el('strong', { text: 'Stopped: ' }), `the diagnosis of ${this.inputs.measured.file} was stopped before it finished. `,
-        el('button', { type: 'button', dataset: { testid: 'diag-again' }, onclick: () => this.run(this.inputs, this.source) }, 'Diagnose again')));
+      add(box, el('p', {}, el('strong', { text: D.stoppedLead }), D.stopped(this.inputs.measured.file),
+        el('button', { type: 'button', dataset: { testid: 'diag-again' }, onclick: () => this.run(this.inputs, this.source) }, D.again)));
       add(box, el('p', { id: 'diag-link-info', class: 'muted small-text', dataset: { testid: 'diag-link-info' }, text: this.linkInfo }));
       return;
     }
     if (!this.result) {
-      add(box, el('p', { class: 'diag-failed' }, el('strong', { text: 'Not diagnosed: ' }), el('span', { text: this.failure || '' })),
-        el('p', { class: 'muted', text: 'Choose another vehicle or upload another file; your routes and vehicle are kept.' }));
+      add(box, el('p', { class: 'diag-failed' }, el('strong', { text: D.failedLead }), el('span', { text: this.failure || '' })),
+        el('p', { class: 'muted', text: D.failedHelp }));
       return;
     }
     const res = this.result;
@@ -450,25 +412,25 @@ export class DiagnosisView {
       at.append(el('span', { class: 'file-name', text: item.file }));
       if (slot === 'measured' && this.source !== 'upload') at.append(el('span', { class: 'muted', text: this.source === 'link' ? ' (the 1 Hz copy in the link)' : ' (the 1 Hz copy saved in this browser)' }));
       const constantsOnly = slot === 'calibrate' && !item.bytes;
-      if (constantsOnly) at.append(el('span', { class: 'muted', dataset: { testid: 'calibrate-constants-only' }, text: ` (its fitted constants only${this.source === 'link' ? ', from the link' : ''}: upload the trip to add trips to it or to calibrate another vehicle)` }));
-      at.append(' ', el('button', { type: 'button', class: 'small', 'aria-label': `Remove ${item.file}`, onclick: () => this.remove(slot) }, 'Remove'));
-      if (slot === 'calibrate' && !constantsOnly) at.append(' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'calibrate-add' }, onclick: () => $('#diag-calibrate-add-file').click() }, 'Add a trip'));
+      if (constantsOnly) at.append(el('span', { class: 'muted', dataset: { testid: 'calibrate-constants-only' }, text: D.constantsOnly(this.source === 'link') }));
+      at.append(' ', el('button', { type: 'button', class: 'small', 'aria-label': T.removeLabel(item.file), onclick: () => this.remove(slot) }, T.remove));
+      if (slot === 'calibrate' && !constantsOnly) at.append(' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'calibrate-add' }, onclick: () => $('#diag-calibrate-add-file').click() }, D.addTrip));
     }
   }
 
   verdictBlock(d) {
     const others = d.verdict_effects.filter((n) => n !== d.verdict);
     let words;
-    if (d.verdict === 'none') words = 'the model matches this measurement within its noise; no effect is needed.';
-    else if (d.verdict === 'unexplained') words = 'no candidate effect explains the gap well enough.';
-    else words = `${EFFECT_WORDS[d.verdict] || 'an effect the model does not include'}${others.length ? `, together with ${others.join(', ')}` : ''}.`;
+    if (d.verdict === 'none') words = D.verdictNone;
+    else if (d.verdict === 'unexplained') words = D.verdictUnexplained;
+    else words = D.verdictWords(EFFECT_WORDS[d.verdict], others);
     const ties = d.verdict_ties || [];
-    if (ties.length) words += ` This trip cannot tell it apart from ${ties.join(' or ')}; ${d.verdict_hint || ''}.`;
+    if (ties.length) words += D.verdictTies(ties, d.verdict_hint);
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
     return el('div', { class: cls },
-      el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: 'Verdict: ' }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: ` — ${words}` })),
-      (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: 'Fitted: ' }), d.verdict_params.map((p) => `${p.name} ${paramText(p)}`).join('; ')) : null,
-      el('p', { class: 'verdict-reason', text: `Why: ${d.verdict_reason}${/[.!?]$/.test(d.verdict_reason) ? '' : '.'}` }),
+      el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: D.verdictLead }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: D.dashThen(words) })),
+      (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: D.fittedLead }), D.params(d.verdict_params, paramText)) : null,
+      el('p', { class: 'verdict-reason', text: D.why(d.verdict_reason) }),
       this.wayBackLine(d));
   }
 
@@ -476,53 +438,53 @@ export class DiagnosisView {
   wayBackLine(d) {
     const j = d.validation?.out_and_back;
     if (!j) return null;
-    const fitted = (j.params || []).map((p) => `${p.name} ${paramText(p)}`).join('; ');
+    const fitted = D.params(j.params || [], paramText);
     const same = j.verdict === d.verdict;
     return el('p', { class: 'verdict-way-back', dataset: { testid: 'verdict-way-back' } },
-      el('span', { class: 'muted', text: 'With the way back: ' }), el('strong', { text: j.verdict }),
-      fitted ? ` (${fitted})` : '', same ? ' — the two trips agree with this one.' : ' — the two trips together name this instead (below, Out and back).');
+      el('span', { class: 'muted', text: D.wayBackLead }), el('strong', { text: j.verdict }),
+      fitted ? D.inParens(fitted) : '', same ? D.wayBackSame : D.wayBackOther);
   }
 
   /** The gap split at the motor shaft (a BEV log with its motor torque): both sides, and each side's candidates. */
   shaftBlock(s) {
     const row = (label, side, part) => el('tr', { dataset: { side: label } },
-      el('th', { scope: 'row', text: label === 'road' ? 'Road side: motor shaft energy (logged torque × speed)' : 'Powertrain side: battery energy on the logged shaft power' }),
+      el('th', { scope: 'row', text: D.shaftSide[label] }),
       el('td', { text: fix(side.measured_kj, 0) }),
       el('td', { text: fix(side.simulated_kj, 0) }),
       el('td', { text: pct(side.gap_before_pct) }),
       el('td', { text: fix(part, 0) }),
       el('td', {}, el('strong', { class: 'side-verdict', text: side.verdict }), side.effects.length && side.verdict_effects.length ? el('span', { class: 'muted', text: ` ${side.effects[0].params.map((p) => paramText(p)).join(', ')}` }) : null),
       el('td', { text: pct(side.gap_after_pct) }));
-    const details = (label, side) => el('details', { class: 'shaft-side' }, el('summary', { text: `${label} candidates` }), this.candidatesTable(side.effects, side.verdict_effects, side.verdict_ties || []));
+    const details = (label, side) => el('details', { class: 'shaft-side' }, el('summary', { text: D.sideCandidates(label) }), this.candidatesTable(side.effects, side.verdict_effects, side.verdict_ties || []));
     return el('div', { dataset: { testid: 'shaft' } },
-      el('p', { class: 'muted small-text', text: 'The log has the motor torque, so the gap is cut where the road ends: in front of the shaft, road load, mass, wind, tyres and regen; behind it, motor losses and accessories, fitted on the logged shaft power and so free of the road’s uncertainty. Energies in kJ; the two parts add up to the battery gap. An effect found behind the shaft is the verdict; one found in front of it comes second.' }),
+      el('p', { class: 'muted small-text', text: D.shaftHelp }),
       el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table' },
-        el('thead', {}, el('tr', {}, ['Side', 'Measured', 'Model', 'Gap', 'Part of the battery gap', 'Verdict', 'Gap after (held-out)'].map((c) => el('th', { scope: 'col', text: c })))),
+        el('thead', {}, el('tr', {}, D.shaftHead.map((c) => el('th', { scope: 'col', text: c })))),
         el('tbody', {}, row('road', s.road, s.road_part_kj), row('powertrain', s.powertrain, s.powertrain_part_kj)))),
-      details('Road side', s.road), details('Powertrain side', s.powertrain));
+      details(D.roadSide, s.road), details(D.powertrainSide, s.powertrain));
   }
 
   energyCards(d) {
     return el('div', { class: 'diag-cards' },
-      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Measured' }), el('div', { class: 'diag-num', text: `${num(kwh(d.measured_kj), 3)} kWh` })),
-      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Model' }), el('div', { class: 'diag-num', text: `${num(kwh(d.simulated_kj), 3)} kWh` })),
-      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Gap before (measured − model)' }), el('div', { class: 'diag-num', dataset: { testid: 'gap-before' }, text: pct(d.gap_before_pct) })),
-      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: 'Gap after the verdict’s correction (held-out)' }), el('div', { class: 'diag-num', dataset: { testid: 'gap-after' }, text: pct(d.gap_after_pct) })));
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.measured }), el('div', { class: 'diag-num', text: D.kwh3(d.measured_kj) })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.model }), el('div', { class: 'diag-num', text: D.kwh3(d.simulated_kj) })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.gapBefore }), el('div', { class: 'diag-num', dataset: { testid: 'gap-before' }, text: pct(d.gap_before_pct) })),
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.gapAfter }), el('div', { class: 'diag-num', dataset: { testid: 'gap-after' }, text: pct(d.gap_after_pct) })));
   }
 
   sourceLine() {
-    if (this.source === 'link') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: 'Recomputed from the 1 Hz copy in the link (the original log is not in the link).' });
-    if (this.source === 'storage') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: 'Recomputed from the 1 Hz copy saved in this browser (the original log is not kept).' });
+    if (this.source === 'link') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: D.fromLink });
+    if (this.source === 'storage') return el('p', { class: 'diag-source', dataset: { testid: 'diag-source' }, text: D.fromStorage });
     return null;
   }
 
   renderTrip(box, d) {
     const u = this.d.units();
-    const facts = [`${num(d.distance_m * u.dist.f, 2)} ${u.dist.name}`, `${duration(d.duration_s)} min`, CHANNELS[d.channel] || d.channel];
-    if (d.mean_ambient_c !== null && d.mean_ambient_c !== undefined) facts.push(`mean ambient ${num(d.mean_ambient_c, 1)} °C`);
+    const facts = [D.distance(d.distance_m, u), D.minutes(d.duration_s), CHANNELS[d.channel] || d.channel];
+    if (d.mean_ambient_c !== null && d.mean_ambient_c !== undefined) facts.push(D.ambient(d.mean_ambient_c));
     add(box, 
       el('h3', { class: 'diag-trip' }, el('span', { text: d.trip })),
-      el('p', { class: 'muted' }, el('span', { text: this.inputs.measured.file }), ` · vehicle ${this.d.vehicleName()} · ${facts.join(' · ')}`),
+      el('p', { class: 'muted' }, el('span', { text: this.inputs.measured.file }), D.tripFacts(this.d.vehicleName(), facts)),
       this.sourceLine(),
       this.verdictBlock(d),
       this.energyCards(d));
@@ -532,19 +494,19 @@ export class DiagnosisView {
     const cum = (a) => { let s = 0; return a.map((v) => kwh(s += v)); };
     const gap = (a, b) => a.map((v, i) => v - b[i]);
     add(box, el('div', { class: 'plots' },
-      lineChart({ title: 'Cumulative energy (kWh) along the trip', xLabel: 'time (min)', yLabel: 'kWh', zero: true, lines: [
-        { name: 'measured', color: SERIES.measured, x, y: cum(w.measured_kj) },
-        { name: 'model', color: SERIES.model, x, y: cum(w.simulated_kj) },
-        { name: 'model with the verdict’s correction', color: SERIES.corrected, x, y: cum(w.corrected_kj) },
+      lineChart({ title: D.cumTitle, xLabel: D.timeAxis, yLabel: 'kWh', zero: true, lines: [
+        { name: D.line.measured, color: SERIES.measured, x, y: cum(w.measured_kj) },
+        { name: D.line.model, color: SERIES.model, x, y: cum(w.simulated_kj) },
+        { name: D.line.corrected, color: SERIES.corrected, x, y: cum(w.corrected_kj) },
       ] }),
-      lineChart({ title: `Gap per ${w.end_time_s.length > 1 ? num(w.end_time_s[1] - w.end_time_s[0], 0) : 10} s window (kJ), measured − model`, xLabel: 'time (min)', yLabel: 'kJ', zero: true, lines: [
-        { name: 'measured − model', color: SERIES.model, x, y: gap(w.measured_kj, w.simulated_kj), step: true },
-        { name: 'measured − corrected model', color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
+      lineChart({ title: D.gapTitle(w.end_time_s.length > 1 ? num(w.end_time_s[1] - w.end_time_s[0], 0) : 10), xLabel: D.timeAxis, yLabel: 'kJ', zero: true, lines: [
+        { name: D.line.gap, color: SERIES.model, x, y: gap(w.measured_kj, w.simulated_kj), step: true },
+        { name: D.line.gapCorrected, color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
       ] })));
-    add(box, el('h3', { text: 'Where the gap is' }), this.whereTable(d));
-    if (d.shaft) add(box, el('h3', { text: 'Split at the motor shaft' }), this.shaftBlock(d.shaft));
-    add(box, el('h3', { text: d.shaft ? 'Candidate effects for the whole gap (best first)' : 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
-      el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds || 'several'} folds of the ${d.n_windows || w.end_time_s.length} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.` }));
+    add(box, el('h3', { text: D.whereH }), this.whereTable(d));
+    if (d.shaft) add(box, el('h3', { text: D.shaftH }), this.shaftBlock(d.shaft));
+    add(box, el('h3', { text: d.shaft ? D.candidatesShaftH : D.candidatesH }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
+      el('p', { class: 'muted small-text', text: D.foldsWindows(d.n_folds, d.n_windows || w.end_time_s.length) }));
     this.extras(box, d);
   }
 
@@ -560,14 +522,14 @@ export class DiagnosisView {
         el('th', { scope: 'row', text: r.group === 'mode' ? MODES[r.regime] || r.regime : r.regime }),
         el('td', { text: duration(r.time_s) }),
         el('td', { text: fix(r.measured_kj, 0) }),
-        el('td', { text: fix(r.simulated_kj, 0), title: Math.abs(r.correction_kj || 0) >= 0.5 ? `of which the calibration’s discrepancy term: ${fix(r.correction_kj, 0)} kJ` : null }),
+        el('td', { text: fix(r.simulated_kj, 0), title: Math.abs(r.correction_kj || 0) >= 0.5 ? D.discrepancy(r.correction_kj) : null }),
         el('td', { text: fix(r.residual_kj, 0) }),
         el('td', { text: pct(r.gap_share_pct) }),
         el('td', { text: fix(r.residual_after_heldout_kj ?? r.residual_after_kj, 0) })));
     }
-    return el('div', {}, el('p', { class: 'muted small-text', text: 'Energies in kJ. The gap is measured − model; its share is of the whole trip’s gap; “gap after” is with the verdict’s correction, each stretch with the parameters fitted on the other folds (held-out).' }),
+    return el('div', {}, el('p', { class: 'muted small-text', text: D.whereHelp }),
       el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'where' } },
-      el('thead', {}, el('tr', {}, ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after (held-out)'].map((c) => el('th', { scope: 'col', text: c })))),
+      el('thead', {}, el('tr', {}, D.whereHead.map((c) => el('th', { scope: 'col', text: c })))),
       body)));
   }
 
@@ -579,16 +541,16 @@ export class DiagnosisView {
       const bound = names.filter((p) => p.at_bound).map((p) => p.name);
       return el('tr', { class: isChosen ? 'chosen' : null, dataset: { effect: e.name } },
         el('td', { class: 'idx', text: String(i + 1) }),
-        el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: 'verdict' }) : null,
-          ties.includes(e.name) ? el('span', { class: 'badge tie', title: 'Scores within 5 % of the verdict: this trip cannot tell it apart from the verdict (e.g. rolling resistance and headwind at one steady speed)', text: 'tie', dataset: { testid: 'tie' } }) : null),
-        el('td', { class: 'mag', dataset: { label: 'Magnitude' } }, names.map((p) => el('div', { class: 'param' }, names.length > 1 ? el('span', { class: 'muted', text: `${p.name}: ` }) : null, el('span', { text: paramText(p) })))),
-        el('td', { dataset: { label: 'Lowers the held-out error by' }, text: `${fix(e.fit_improvement_pct, 0)} %` }),
-        el('td', { dataset: { label: 'Consistency (z)' }, title: 'Held-out gain per 60 s block ÷ its standard error: how consistently it predicts unseen stretches better (about 0 = no better than chance)', text: e.heldout_z == null ? '–' : fix(e.heldout_z, 1) }),
-        el('td', { dataset: { label: 'Gap after (held-out)' }, text: pct(e.heldout_gap_after_pct) }),
-        el('td', { class: bound.length || e.at_bound ? 'at-bound' : 'no-bound', text: bound.length || e.at_bound ? `at bound${bound.length && names.length > 1 ? ` (${bound.join(', ')})` : ''}` : '' }));
+        el('th', { scope: 'row' }, el('span', { class: 'effect-name' }, e.name.split('+').map((n, k) => (k ? ['+', el('wbr'), n] : n))), isChosen ? el('span', { class: 'badge', text: D.verdictBadge }) : null,
+          ties.includes(e.name) ? el('span', { class: 'badge tie', title: D.tieTitle, text: D.tie, dataset: { testid: 'tie' } }) : null),
+        el('td', { class: 'mag', dataset: { label: D.magnitude } }, names.map((p) => el('div', { class: 'param' }, names.length > 1 ? el('span', { class: 'muted', text: D.paramLead(p.name) }) : null, el('span', { text: paramText(p) })))),
+        el('td', { dataset: { label: D.candidatesHead[3] }, text: D.percent0(e.fit_improvement_pct) }),
+        el('td', { dataset: { label: D.candidatesHead[4] }, title: D.zTitle, text: e.heldout_z == null ? '–' : fix(e.heldout_z, 1) }),
+        el('td', { dataset: { label: D.candidatesHead[5] }, text: pct(e.heldout_gap_after_pct) }),
+        el('td', { class: bound.length || e.at_bound ? 'at-bound' : 'no-bound', text: bound.length || e.at_bound ? D.atBound(bound.length && names.length > 1 ? bound : []) : '' }));
     }));
     return el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table candidates', dataset: { testid: 'candidates' } },
-      el('thead', {}, el('tr', {}, ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after (held-out)', 'At bound'].map((c) => el('th', { scope: 'col', text: c })))),
+      el('thead', {}, el('tr', {}, D.candidatesHead.map((c) => el('th', { scope: 'col', text: c })))),
       body));
   }
 
@@ -597,48 +559,48 @@ export class DiagnosisView {
     if (d.calibration) {
       const c = d.calibration;
       lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'calibration' } },
-        el('strong', { text: 'Calibrated first on ' }), el('span', { class: 'file-name', text: c.trip }), ': ',
+        el('strong', { text: D.calibratedLead }), el('span', { class: 'file-name', text: c.trip }), ': ',
         // Stages apply in turn: an effect fitted again later acts on top of its first fit.
-        c.effects.length ? c.effects.map((p, i) => `${p.name} ${paramText(p)}${p.at_bound ? ' (at bound)' : ''}${c.effects.slice(0, i).some((q) => q.name === p.name) ? ' on top of the first' : ''}`).join('; ') : 'no effect needed',
+        c.effects.length ? c.effects.map((p, i) => D.stage(p, paramText(p), c.effects.slice(0, i).some((q) => q.name === p.name))).join('; ') : D.noEffect,
         // Without a discrepancy term, the calibrated model's mean power error on that trip (the core's `closing_w`).
-        Number.isFinite(c.closing_w) ? `; its mean power error kept as ${c.closing_w > 0 ? '+' : ''}${fix(c.closing_w, 0)} W` : '',
-        ` — gap on that trip ${pct(c.gap_before_pct)} → ${pct(c.gap_after_pct)} (its noise: ±${num(Math.abs(c.noise_gap_pct), 1)} %). The diagnosis above starts from the calibrated car.`));
-      if (c.shaft_effects?.length) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'calibration-shaft' } }, el('strong', { text: 'For the split at the motor shaft: ' }), c.shaft_effects.map((p) => `${p.name} ${paramText(p)}${p.at_bound ? ' (at bound)' : ''}`).join('; '), '.'));
+        Number.isFinite(c.closing_w) ? D.closing(c.closing_w) : '',
+        D.calibrationGap(c)));
+      if (c.shaft_effects?.length) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'calibration-shaft' } }, el('strong', { text: D.shaftLead }), c.shaft_effects.map((p) => D.stage(p, paramText(p), false)).join('; '), '.'));
       if (c.notes?.length) lines.push(el('ul', { class: 'diag-extra-notes', dataset: { testid: 'calibration-notes' } }, c.notes.map((n) => el('li', { text: n }))));
     }
     if (d.validation) {
       const v = d.validation;
       lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation' } },
-        el('strong', { text: 'Validated on ' }), el('span', { class: 'file-name', text: v.trip }),
-        `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`,
-        (v.by_regime || []).length ? ` By regime (kJ): ${v.by_regime.map((r) => `${r.regime} ${fix(r.residual_kj, 0)} → ${fix(r.residual_after_kj, 0)}`).join(', ')}.` : ''));
-      if (v.carry_text) lines.push(el('p', { class: `diag-extra carry ${v.carry || ''}`, dataset: { testid: 'validation-carry' } }, `${v.carry_text[0].toUpperCase()}${v.carry_text.slice(1)}.`));
+        el('strong', { text: D.validatedLead }), el('span', { class: 'file-name', text: v.trip }),
+        D.validation(v),
+        (v.by_regime || []).length ? D.byRegime(v.by_regime) : ''));
+      if (v.carry_text) lines.push(el('p', { class: `diag-extra carry ${v.carry || ''}`, dataset: { testid: 'validation-carry' } }, D.sentence(v.carry_text)));
       // Both trips fitted together as one road out and back (the core's sentence).
-      if (v.out_and_back) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back' } }, el('strong', { text: 'Out and back: ' }), `${v.out_and_back.text[0].toUpperCase()}${v.out_and_back.text.slice(1)}.`));
-      if (v.out_and_back_at_shaft) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back-shaft' } }, el('strong', { text: 'Out and back at the motor shaft (the logged torque): ' }), `${v.out_and_back_at_shaft.text[0].toUpperCase()}${v.out_and_back_at_shaft.text.slice(1)}.`));
+      if (v.out_and_back) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back' } }, el('strong', { text: D.outAndBackLead }), D.sentence(v.out_and_back.text)));
+      if (v.out_and_back_at_shaft) lines.push(el('p', { class: 'diag-extra', dataset: { testid: 'validation-out-and-back-shaft' } }, el('strong', { text: D.outAndBackShaftLead }), D.sentence(v.out_and_back_at_shaft.text)));
     }
-    if (lines.length) add(box, el('h3', { text: 'Calibration and validation' }), ...lines);
+    if (lines.length) add(box, el('h3', { text: D.extrasH }), ...lines);
     this.notes(box, d);
   }
 
   notes(box, d) {
     const all = [...(d.notes || []), ...this.compactNotes];
-    if (all.length) add(box, el('h3', { text: 'Notes' }), el('ul', { class: 'diag-notes' }, all.map((n) => el('li', { text: n }))));
+    if (all.length) add(box, el('h3', { text: D.notesH }), el('ul', { class: 'diag-notes' }, all.map((n) => el('li', { text: n }))));
     // Keep the result: the report is what `ecoroute diagnose --json` prints; the trip is the 1 Hz copy a link carries.
     const base = (this.inputs.measured?.file || 'trip').split(' + ')[0].replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_');
     const compact = this.compacts.measured;
     add(box, el('p', { class: 'diag-downloads' },
-      el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-download-report' }, onclick: () => download(`${base}-diagnosis.json`, JSON.stringify(d, null, 2) + '\n') }, 'Download the report (JSON)'),
+      el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-download-report' }, onclick: () => download(`${base}-diagnosis.json`, JSON.stringify(d, null, 2) + '\n') }, D.downloadReport),
       compact ? [' ', el('button', { type: 'button', class: 'small', dataset: { testid: 'diag-download-trip' }, onclick: async () => {
         try { download(`${base}-1hz.csv`, await this.d.callDiagnosis('compact_trip_csv', compact), 'text/csv'); } catch (e) { this.d.showError(e.message); }
-      } }, 'Download the trip (1 Hz CSV)')] : null));
+      } }, D.downloadTrip)] : null));
     add(box, el('p', { id: 'diag-link-info', class: 'muted small-text', dataset: { testid: 'diag-link-info' }, text: this.linkInfo }));
   }
 
   renderTable(box, d) {
     add(box, 
-      el('h3', { class: 'diag-trip' }, el('span', { text: `Component measurement ${d.file}` })),
-      el('p', { class: 'muted', text: `vehicle ${this.d.vehicleName()} · ${d.rows.length} rows (energy per Appendix A row)` }),
+      el('h3', { class: 'diag-trip' }, el('span', { text: D.tableH(d.file) })),
+      el('p', { class: 'muted', text: D.tableFacts(this.d.vehicleName(), d.rows.length) }),
       this.sourceLine(),
       this.verdictBlock(d),
       this.energyCards(d));
@@ -650,20 +612,13 @@ export class DiagnosisView {
       el('td', { text: num(r.corrected_kwh, 3) }),
       el('td', { text: pct(r.gap_pct) }),
       el('td', { text: pct(r.gap_after_pct) }))));
-    add(box, el('h3', { text: 'Row by row' }), el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
-      el('thead', {}, el('tr', {}, ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'].map((c) => el('th', { scope: 'col', text: c })))),
+    add(box, el('h3', { text: D.rowsH }), el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
+      el('thead', {}, el('tr', {}, D.rowsHead.map((c) => el('th', { scope: 'col', text: c })))),
       body)));
-    add(box, el('h3', { text: 'Candidate effects (best first)' }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
-      el('p', { class: 'muted small-text', text: `Each effect is fitted on ${d.n_folds} folds of the rows and scored on the rows left out.` }));
+    add(box, el('h3', { text: D.candidatesH }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
+      el('p', { class: 'muted small-text', text: D.foldsRows(d.n_folds) }));
     if (d.calibration) this.extras(box, d); else this.notes(box, d);
   }
-}
-
-/** Does the file start (after `#` comments) with the component-table header? Only routes the file, computes nothing. */
-function looksLikeTable(bytes) {
-  const head = new TextDecoder('latin1').decode(bytes.subarray(0, 4096));
-  const first = head.split(/\r?\n/).map((l) => l.trim()).find((l) => l && !l.startsWith('#')) || '';
-  return /^route\s*,\s*quantity\s*,\s*measured/.test(first);
 }
 
 let cycles = null;

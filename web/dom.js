@@ -45,43 +45,6 @@ export function clear(node) {
 
 export const $ = (sel, root = document) => root.querySelector(sel);
 
-// ---- units (display only: the model works and answers in SI) ----
-
-export const UNITS = {
-  metric: {
-    dist: { name: 'km', f: 1 / 1000 },
-    distShort: { name: 'm', f: 1 },
-    speed: { name: 'km/h', f: 3.6 },
-    fuel: { name: 'L', key: 'fuel_l' },
-  },
-  us: {
-    dist: { name: 'mi', f: 1 / 1609.344 },
-    distShort: { name: 'ft', f: 1 / 0.3048 },
-    speed: { name: 'mph', f: 1 / 0.44704 },
-    fuel: { name: 'gal', key: 'fuel_gal' },
-  },
-};
-
-// One formatter per number of digits: toLocaleString with options builds a
-// new Intl.NumberFormat on every call (about a tenth of a vehicle change's
-// time went there).
-const FORMATS = new Map();
-export function num(v, digits = 1) {
-  if (v === null || v === undefined || !Number.isFinite(v)) return '–';
-  let f = FORMATS.get(digits);
-  if (!f) FORMATS.set(digits, f = new Intl.NumberFormat('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits }));
-  return f.format(v);
-}
-
-/** m:ss.s, rounded to the tenth first so that 599.96 s is 10:00.0, not 9:60.0. */
-export function duration(s) {
-  if (!Number.isFinite(s)) return '–';
-  const tenths = Math.round(s * 10);
-  const m = Math.floor(tenths / 600);
-  const r = (tenths - 600 * m) / 10;
-  return `${m}:${r.toFixed(1).padStart(4, '0')}`;
-}
-
 export function download(fileName, text, type = 'application/json') {
   const url = URL.createObjectURL(new Blob([text], { type }));
   const a = el('a', { href: url, download: fileName });

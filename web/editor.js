@@ -4,7 +4,8 @@
 // speed and the elevation the model derives. The model turns the profile
 // into nodes (route_from_profile); the editor only draws.
 
-import { el, svg, clear, UNITS, num } from './dom.js';
+import { el, svg, clear } from './dom.js';
+import { UNITS, num, T as PAGE, EDITOR as E } from './text.js';
 import { lineChart } from './chart.js';
 
 const W = 640, H = 240, L = 50, R = 12, T = 12, B = 30;
@@ -44,33 +45,33 @@ export class Editor {
   render() {
     const u = this.u();
     clear(this.root);
-    this.nameInput = el('input', { type: 'text', value: this.profile.name, maxlength: 200, 'aria-label': 'Route name', onchange: (e) => { this.profile.name = e.target.value; this.refresh(); } });
+    this.nameInput = el('input', { type: 'text', value: this.profile.name, maxlength: 200, 'aria-label': E.nameLabel, onchange: (e) => { this.profile.name = e.target.value; this.refresh(); } });
     const speeds = this.hooks.units() === 'us' ? [15, 25, 30, 35, 45, 55, 65, 75] : [20, 30, 40, 50, 60, 70, 80, 100, 120];
-    this.gradeInput = el('input', { type: 'number', step: '0.5', min: '-60', max: '60', value: this.gradeInput ? this.gradeInput.value : '0', 'aria-label': 'Grade of the next drawn stretch, %' });
-    this.stopInput = el('input', { type: 'number', step: '1', min: '0', value: this.stopInput ? this.stopInput.value : '', placeholder: 'no stop', 'aria-label': 'Stop at the end of the next drawn stretch, idle seconds' });
-    this.canvas = svg('svg', { viewBox: `0 0 ${W} ${H}`, class: 'draw-area', 'data-testid': 'draw-canvas', role: 'application', 'aria-label': `Speed limit against distance: drag left to right to add a stretch; height = speed limit (${u.speed.name})` });
+    this.gradeInput = el('input', { type: 'number', step: '0.5', min: '-60', max: '60', value: this.gradeInput ? this.gradeInput.value : '0', 'aria-label': E.gradeLabel });
+    this.stopInput = el('input', { type: 'number', step: '1', min: '0', value: this.stopInput ? this.stopInput.value : '', placeholder: E.noStop, 'aria-label': E.stopLabel });
+    this.canvas = svg('svg', { viewBox: `0 0 ${W} ${H}`, class: 'draw-area', 'data-testid': 'draw-canvas', role: 'application', 'aria-label': E.canvasLabel(u) });
     this.bindDrawing();
     this.table = el('table', { class: 'stretches' });
     this.previewBox = el('div', { class: 'editor-preview' });
     this.root.append(
       el('div', { class: 'editor-head' },
-        el('h2', { id: 'editor-h', text: this.uid ? 'Edit drawn route' : 'Draw a route' }),
-        el('label', {}, 'Name ', this.nameInput)),
-      el('p', { class: 'muted', text: `Drag across the plot to add a stretch: its width is the length, the height where you let go is the speed limit (snaps to 5 ${u.speed.name}). Grade and stop apply to the next stretch you draw; edit any stretch in the table below.` }),
+        el('h2', { id: 'editor-h', text: this.uid ? E.editH : E.drawH }),
+        el('label', {}, E.name, this.nameInput)),
+      el('p', { class: 'muted', text: E.help(u) }),
       el('div', { class: 'row wrap' },
-        el('label', {}, 'Next stretch grade (%) ', this.gradeInput),
-        el('label', {}, 'Stop at its end (idle s) ', this.stopInput),
-        el('span', { class: 'muted' }, 'Quick add: '),
-        speeds.map((s) => el('button', { type: 'button', class: 'small', onclick: () => this.addStretch(500, s / u.speed.f), text: `${s} ${u.speed.name}` }))),
+        el('label', {}, E.nextGrade, this.gradeInput),
+        el('label', {}, E.stopAtEnd, this.stopInput),
+        el('span', { class: 'muted' }, E.quickAdd),
+        speeds.map((s) => el('button', { type: 'button', class: 'small', onclick: () => this.addStretch(500, s / u.speed.f), text: E.speed(s, u) }))),
       this.canvas,
       this.previewBox,
       this.table,
       el('div', { class: 'row' },
-        el('button', { type: 'button', onclick: () => this.addStretch(500, 50 / 3.6) }, 'Add stretch'),
-        el('button', { type: 'button', onclick: () => this.addHill() }, 'Add hill (+4 % / −4 %, 800 m each)'),
+        el('button', { type: 'button', onclick: () => this.addStretch(500, 50 / 3.6) }, E.addStretch),
+        el('button', { type: 'button', onclick: () => this.addHill() }, E.addHill),
         el('span', { class: 'grow' }),
-        el('button', { type: 'button', class: 'primary', 'data-testid': 'editor-apply', onclick: () => this.apply() }, this.uid ? 'Update route' : 'Add route'),
-        el('button', { type: 'button', onclick: () => this.close() }, 'Cancel')),
+        el('button', { type: 'button', class: 'primary', 'data-testid': 'editor-apply', onclick: () => this.apply() }, this.uid ? E.update : E.add),
+        el('button', { type: 'button', onclick: () => this.close() }, E.cancel)),
     );
     this.refresh();
   }
@@ -167,14 +168,14 @@ export class Editor {
       const x = sx(d / u.dist.f);
       g.append(svg('line', { x1: x, x2: x, y1: T, y2: H - B }), svg('text', { x, y: H - B + 16, 'text-anchor': 'middle', class: 'tick', text: num(d, xStep < 1 ? 1 : 0) }));
     }
-    c.append(g, svg('text', { x: W - R, y: H - 3, 'text-anchor': 'end', class: 'axis-label', text: `distance (${u.dist.name})` }),
-      svg('text', { x: 4, y: 10, class: 'axis-label', text: `speed limit (${u.speed.name})` }));
+    c.append(g, svg('text', { x: W - R, y: H - 3, 'text-anchor': 'end', class: 'axis-label', text: PAGE.xDistance(u) }),
+      svg('text', { x: 4, y: 10, class: 'axis-label', text: E.yAxis(u) }));
     let x = 0;
     this.profile.stretches.forEach((s, i) => {
       const x0 = sx(x), x1 = sx(x + s.length_m), y = sy(Math.min(s.speed_limit_mps, dom.maxV));
       c.append(svg('rect', { x: x0, y, width: Math.max(1, x1 - x0), height: H - B - y, class: s.grade_pct > 0 ? 'stretch up' : s.grade_pct < 0 ? 'stretch down' : 'stretch' },
-        svg('title', { text: `#${i + 1}: ${num(s.length_m * u.dist.f, 2)} ${u.dist.name} at ${num(s.speed_limit_mps * u.speed.f, 0)} ${u.speed.name}, grade ${s.grade_pct} %` })));
-      if (s.stop_s !== undefined) c.append(svg('circle', { cx: x1, cy: H - B, r: 5, class: 'stop' }, svg('title', { text: `stop, idle ${s.stop_s} s` })));
+        svg('title', { text: E.stretchTitle(i, s, u) })));
+      if (s.stop_s !== undefined) c.append(svg('circle', { cx: x1, cy: H - B, r: 5, class: 'stop' }, svg('title', { text: E.stopTitle(s.stop_s) })));
       x += s.length_m;
     });
     if (this.driven) {
@@ -187,10 +188,10 @@ export class Editor {
       const p = this.preview;
       const x0 = sx(x), x1 = sx(x + p.len), y = sy(Math.min(p.v, dom.maxV));
       c.append(svg('rect', { x: x0, y, width: Math.max(1, x1 - x0), height: H - B - y, class: 'stretch preview' }),
-        svg('text', { x: x1, y: y - 4, 'text-anchor': 'end', class: 'tick', text: `${num(p.len * u.dist.f, 2)} ${u.dist.name} @ ${num(p.v * u.speed.f, 0)} ${u.speed.name}` }));
+        svg('text', { x: x1, y: y - 4, 'text-anchor': 'end', class: 'tick', text: E.dragging(p, u) }));
     }
     if (!this.profile.stretches.length && !this.preview) {
-      c.append(svg('text', { x: W / 2, y: H / 2, 'text-anchor': 'middle', class: 'hint', text: 'drag here to draw the first stretch' }));
+      c.append(svg('text', { x: W / 2, y: H / 2, 'text-anchor': 'middle', class: 'hint', text: E.hint }));
     }
   }
 
@@ -198,21 +199,21 @@ export class Editor {
     const u = this.u();
     const t = clear(this.table);
     t.append(el('caption', { class: 'muted', text: `${this.profile.stretches.length} stretches, ${num(this.total() * u.dist.f, 2)} ${u.dist.name}` }));
-    t.append(el('thead', {}, el('tr', {}, ['#', `Length (${u.distShort.name})`, `Limit (${u.speed.name})`, 'Grade (%)', 'Stop at end', 'Idle (s)', ''].map((h) => el('th', { scope: 'col', text: h })))));
+    t.append(el('thead', {}, el('tr', {}, E.tableHead(u).map((h) => el('th', { scope: 'col', text: h })))));
     const body = el('tbody');
     this.profile.stretches.forEach((s, i) => {
       const set = (fn) => (e) => { fn(e.target); this.refresh(); };
-      const numInput = (value, label, onchange, attrs = {}) => el('input', { type: 'number', value, 'aria-label': `${label} of stretch ${i + 1}`, onchange, ...attrs });
+      const numInput = (value, label, onchange, attrs = {}) => el('input', { type: 'number', value, 'aria-label': E.ofStretch(label, i), onchange, ...attrs });
       body.append(el('tr', {},
         el('td', { text: String(i + 1) }),
-        el('td', {}, numInput(String(Math.round(s.length_m * u.distShort.f * 10) / 10), 'Length', set((t) => { s.length_m = Math.round((Number(t.value) / u.distShort.f) * 10) / 10; }), { step: 'any', min: 1 })),
-        el('td', {}, numInput(String(Math.round(s.speed_limit_mps * u.speed.f * 10) / 10), 'Speed limit', set((t) => { s.speed_limit_mps = r4(Number(t.value) / u.speed.f); }), { step: 'any', min: 1 })),
-        el('td', {}, numInput(String(s.grade_pct), 'Grade', set((t) => { s.grade_pct = Number(t.value); }), { step: '0.1' })),
-        el('td', {}, el('input', { type: 'checkbox', checked: s.stop_s !== undefined, 'aria-label': `Stop at the end of stretch ${i + 1}`, onchange: set((t) => { if (t.checked) s.stop_s = 0; else delete s.stop_s; }) })),
-        el('td', {}, numInput(s.stop_s === undefined ? '' : String(s.stop_s), 'Idle seconds', set((t) => { if (t.value === '') delete s.stop_s; else s.stop_s = Number(t.value); }), { step: '1', min: 0 })),
+        el('td', {}, numInput(String(Math.round(s.length_m * u.distShort.f * 10) / 10), E.length, set((t) => { s.length_m = Math.round((Number(t.value) / u.distShort.f) * 10) / 10; }), { step: 'any', min: 1 })),
+        el('td', {}, numInput(String(Math.round(s.speed_limit_mps * u.speed.f * 10) / 10), E.limit, set((t) => { s.speed_limit_mps = r4(Number(t.value) / u.speed.f); }), { step: 'any', min: 1 })),
+        el('td', {}, numInput(String(s.grade_pct), E.grade, set((t) => { s.grade_pct = Number(t.value); }), { step: '0.1' })),
+        el('td', {}, el('input', { type: 'checkbox', checked: s.stop_s !== undefined, 'aria-label': E.stopOf(i), onchange: set((t) => { if (t.checked) s.stop_s = 0; else delete s.stop_s; }) })),
+        el('td', {}, numInput(s.stop_s === undefined ? '' : String(s.stop_s), E.idle, set((t) => { if (t.value === '') delete s.stop_s; else s.stop_s = Number(t.value); }), { step: '1', min: 0 })),
         el('td', {},
-          el('button', { type: 'button', class: 'small', 'aria-label': `Move stretch ${i + 1} up`, disabled: i === 0, onclick: () => { const a = this.profile.stretches; [a[i - 1], a[i]] = [a[i], a[i - 1]]; this.refresh(); } }, '↑'),
-          el('button', { type: 'button', class: 'small', 'aria-label': `Delete stretch ${i + 1}`, onclick: () => { this.profile.stretches.splice(i, 1); this.refresh(); } }, '✕'))));
+          el('button', { type: 'button', class: 'small', 'aria-label': E.up(i), disabled: i === 0, onclick: () => { const a = this.profile.stretches; [a[i - 1], a[i]] = [a[i], a[i - 1]]; this.refresh(); } }, '↑'),
+          el('button', { type: 'button', class: 'small', 'aria-label': E.del(i), onclick: () => { this.profile.stretches.splice(i, 1); this.refresh(); } }, '✕'))));
     });
     t.append(body);
   }
@@ -232,15 +233,15 @@ export class Editor {
     const nodes = res.route.nodes;
     this.driven = { dist: nodes.map((n) => n.distance_m), speed: nodes.map((n) => n.speed_mps) };
     this.drawCanvas();
-    box.append(el('p', { class: 'muted', text: `Driven: ${num(res.route.distance_m * u.dist.f, 2)} ${u.dist.name} in ${num(res.route.time_s / 60, 1)} min (${nodes.length} nodes).` }));
+    box.append(el('p', { class: 'muted', text: E.driven(res.route, nodes.length, u) }));
     if (res.series) {
-      box.append(lineChart({ title: 'Elevation', xLabel: `distance (${u.dist.name})`, yLabel: `elevation (${u.distShort.name})`, height: 140,
-        lines: [{ name: 'elevation', color: '#2b8a3e', x: res.series.distance_m.map((d) => d * u.dist.f), y: res.series.elevation_m.map((e) => e * u.distShort.f) }] }));
+      box.append(lineChart({ title: E.elevation, xLabel: PAGE.xDistance(u), yLabel: E.elevationAxis(u), height: 140,
+        lines: [{ name: E.elevationLine, color: '#2b8a3e', x: res.series.distance_m.map((d) => d * u.dist.f), y: res.series.elevation_m.map((e) => e * u.distShort.f) }] }));
     }
   }
 
   apply() {
-    this.profile.name = this.nameInput.value.trim() || 'Drawn route';
+    this.profile.name = this.nameInput.value.trim() || PAGE.drawnDefault;
     if (this.hooks.apply(structuredClone(this.profile), this.uid)) this.close();
   }
 }

@@ -5,6 +5,14 @@
 // function here takes and returns plain objects, so the rest of the page
 // never sees the packing. Nothing here computes a figure.
 
+/**
+ * The values of the `mode` series channel (`api::Series::mode`: a PHEV's mode
+ * per step as the discriminant of `phev::Mode`, -1 none), by the mode's name
+ * in the model (`phev::Mode::name`). Series cross as one Float64Array, so the
+ * mode comes as a number: this is the one place that maps it.
+ */
+export const HYBRID_MODE = { cd: 0, engine_loading: 1, engine_efficiency: 2 };
+
 /** Values per packed node: distance_m, speed_mps, grade_pct, idle_s. */
 const NODE = 4;
 

@@ -1,7 +1,7 @@
 // The page's number formats that need no browser: node --test tests/e2e/dom.test.mjs
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { duration } from '../../web/dom.js';
+import { duration } from '../../web/text.js';
 
 test('a duration rounds before it carries the seconds into minutes', () => {
   assert.equal(duration(599.96), '10:00.0'); // EPA US06 (600 s) showed 9:60.0

@@ -1,0 +1,399 @@
+// Every display text and number format of the page, in one place: the units
+// the page converts to, the number formats, the vehicle form's labels, and
+// the words and sentences of the diagnosis view (DIAG), the route editor
+// (EDITOR) and the rest of the page (T): functions where a text has figures
+// in it. No figure is computed here: the model answers in SI, this file only
+// converts and formats. (The words the model writes itself, such as warning
+// messages and verdict reasons, come with its answers.)
+
+// ---------------------------------------------------------------- units (display only)
+
+export const UNITS = {
+  metric: {
+    dist: { name: 'km', f: 1 / 1000 },
+    distShort: { name: 'm', f: 1 },
+    speed: { name: 'km/h', f: 3.6 },
+    fuel: { name: 'L', key: 'fuel_l' },
+  },
+  us: {
+    dist: { name: 'mi', f: 1 / 1609.344 },
+    distShort: { name: 'ft', f: 1 / 0.3048 },
+    speed: { name: 'mph', f: 1 / 0.44704 },
+    fuel: { name: 'gal', key: 'fuel_gal' },
+  },
+};
+
+// ---------------------------------------------------------------- number formats
+
+// One formatter per number of digits: toLocaleString with options builds a
+// new Intl.NumberFormat on every call (about a tenth of a vehicle change's
+// time went there).
+const FORMATS = new Map();
+export function num(v, digits = 1) {
+  if (v === null || v === undefined || !Number.isFinite(v)) return '–';
+  let f = FORMATS.get(digits);
+  if (!f) FORMATS.set(digits, f = new Intl.NumberFormat('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits }));
+  return f.format(v);
+}
+
+/** m:ss.s, rounded to the tenth first so that 599.96 s is 10:00.0, not 9:60.0. */
+export function duration(s) {
+  if (!Number.isFinite(s)) return '–';
+  const tenths = Math.round(s * 10);
+  const m = Math.floor(tenths / 600);
+  const r = (tenths - 600 * m) / 10;
+  return `${m}:${r.toFixed(1).padStart(4, '0')}`;
+}
+
+/** kJ as kWh (the model answers in kJ). */
+export const kwh = (kj) => kj / 3600;
+/** A number without a “-0” when it rounds to zero. */
+export const fix = (v, d) => { const t = num(v, d); return /^-0(\.0*)?$/.test(t) ? t.slice(1) : t; };
+/** A signed percentage as the Rust texts show it: a gap that rounds to zero is “+0.0 %”. */
+export const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${t.startsWith('-') ? '' : '+'}${t} %`; };
+/** A count with thousands separators (link lengths). */
+export const count = (v) => v.toLocaleString('en-US');
+/** A file size in MB, one decimal. */
+const mb = (bytes) => (bytes / 1048576).toFixed(1);
+
+/** Fuel economy as the page shows it for summary `s` in `units` ('metric' | 'us'). */
+export function economy(s, units) {
+  const parts = [];
+  if (units === 'metric' && s.l_per_100km != null) parts.push(`${num(s.l_per_100km, 1)} L/100 km`);
+  if (units === 'us' && s.mpg != null) parts.push(`${num(s.mpg, 1)} mpg`);
+  if (s.mpgge != null && (s.powertrain !== 'conventional')) parts.push(`${num(s.mpgge, 1)} mpgge`);
+  if (!parts.length && s.mpg != null) parts.push(`${num(s.mpg, 1)} mpg`);
+  return parts.join(' · ') || '–';
+}
+
+// ---------------------------------------------------------------- names of the model's rows and modes
+
+/** The energy balance's rows (`balance[].row`, src/balance.rs), in the order the bars stack them. */
+export const LOSS_NAMES = [
+  ['road_load', 'Road load (at the wheels)'],
+  ['grade', 'Climbing (at the wheels)'],
+  ['friction_brake_loss', 'Friction brakes'],
+  ['driveline_loss', 'Driveline'],
+  ['transmission_loss', 'Transmission'],
+  ['motor_loss', 'Motor'],
+  ['accessory_load', 'Accessories'],
+  ['battery_loss', 'Battery'],
+  ['charging_loss', 'Charging'],
+  ['engine_idle_loss', 'Engine idling'],
+  ['engine_decel_loss', 'Engine decelerating'],
+  ['engine_loss', 'Engine'],
+  ['engine_start_loss', 'Engine starts'],
+];
+
+/**
+ * The thesis' three PHEV modes (3.4.4.3, Fig 3-24) by their names in the
+ * model (`phev::Mode::name`): `tick` on the plot's axis, `where` as the
+ * diagnosis' where table names them.
+ */
+export const MODE_WORDS = {
+  tick: { cd: 'CD', engine_loading: 'Eng. load', engine_efficiency: 'Eng. eff.' },
+  where: { cd: 'CD (the battery alone)', engine_loading: 'Engine Loading (the engine also charges)', engine_efficiency: 'Engine Efficiency (the motor balances the engine)' },
+};
+
+/** The diagnosis' where-table groups and energy channels, by the model's names. */
+export const DIAG_GROUPS = { regime: 'Driving regime', speed: 'Speed', acceleration: 'Acceleration', grade: 'Grade', mode: 'Hybrid mode', distance: 'Distance along the trip' };
+export const DIAG_CHANNELS = { battery: 'battery terminal energy', fuel: 'fuel energy', fuel_and_battery: 'fuel-equivalent energy (fuel + 3 × battery)' };
+
+// ---------------------------------------------------------------- the vehicle form
+
+/** The vehicle form's fields (their paths in the spec): label and unit. */
+export const FIELD_TEXT = {
+  'glider.mass_kg': ['Test mass', 'kg'],
+  'glider.etw_lb': ['Equivalent test weight (ETW)', 'lb'],
+  'glider.epa_a_lbf': ['EPA coefficient A', 'lbf'],
+  'glider.epa_b_lbf_per_mph': ['EPA coefficient B', 'lbf/mph'],
+  'glider.epa_c_lbf_per_mph2': ['EPA coefficient C', 'lbf/mph²'],
+  'driveline.driven_axle': ['Driven axle', ''],
+  'driveline.wheel_radius_m': ['Wheel radius', 'm'],
+  'driveline.final_drive': ['Final drive ratio', ''],
+  'motor.max_torque_nm': ['Motor max torque', 'N·m'],
+  'motor.base_speed_rpm': ['Motor base speed', 'rpm'],
+  'motor.max_speed_rpm': ['Motor max speed', 'rpm'],
+  'battery.chemistry': ['Battery type', ''],
+  'battery.capacity_kwh': ['Battery capacity', 'kWh'],
+  'battery.voc_v': ['Battery open-circuit voltage', 'V'],
+  'battery.soc_initial_pct': ['Battery initial SOC', '%'],
+  'battery.soc_min_pct': ['SOC lower limit (PHEV)', '%'],
+  'battery.soc_max_pct': ['SOC upper limit (PHEV)', '%'],
+  'transmission.gear_ratios': ['Gear ratios (comma separated)', ''],
+  'engine.displacement_l': ['Engine displacement', 'L'],
+  'engine.fuel': ['Fuel', ''],
+  'engine.max_torque_nm': ['Engine max torque', 'N·m'],
+  'engine.max_speed_rpm': ['Engine max speed', 'rpm'],
+  'control.motor_position': ['Motor position', ''],
+  'control.t_delay_s': ['Engine-off delay t_delay', 's'],
+  'control.t_eng_extra_nm': ['Extra engine torque (Engine Loading)', 'N·m'],
+  'control.t_eng_min_nm': ['Minimum engine torque', 'N·m'],
+  'control.k_soc': ['SOC correction factor k_SOC', ''],
+  'accessory_w': ['Accessory load', 'W'],
+  'glider.ambient_c': ['Ambient temperature (road load; empty = 20 °C)', '°C'],
+  'driveline.n_per_v_rpm_per_mph': ['Drive-shaft N/V', 'rpm/mph'],
+  'driveline.torque_loss_nm': ['Driveline torque loss', 'N·m'],
+  'glider.k_inertia': ['Rotating inertia factor', ''],
+  'motor.peak_power_kw': ['Motor peak power', 'kW'],
+  'battery.r_int_ohm': ['Battery internal resistance', 'Ω'],
+  'battery.charger_efficiency': ['Charger efficiency', ''],
+  'transmission.torque_loss_nm': ['Transmission torque loss', 'N·m'],
+  'engine.idle_speed_rpm': ['Engine idle speed', 'rpm'],
+  'engine.idle_power_kw': ['Engine idle power', 'kW'],
+  'engine.start_energy_kj': ['Engine start energy', 'kJ'],
+  'regen.fraction': ['Regenerative braking fraction', ''],
+  'regen.max_power_kw': ['Regen max power', 'kW'],
+};
+
+// ---------------------------------------------------------------- the diagnosis view (diagnose.js)
+
+/** The diagnosis view's words; the figures in them come from the model's diagnosis. */
+export const DIAG = {
+  shaftHead: ['Side', 'Measured', 'Model', 'Gap', 'Part of the battery gap', 'Verdict', 'Gap after (held-out)'],
+  whereHead: ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after (held-out)'],
+  candidatesHead: ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after (held-out)', 'At bound'],
+  rowsHead: ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'],
+  severalFiles: (n, calibrate) => (calibrate
+    ? `${n} files chosen: choose trip files of the same car (CSV, joined for the calibration), or one log and its GPX track.`
+    : `${n} files chosen: choose one trip file, or a log and its GPX track.`),
+  notAPair: (names) => `${names.join(' and ')}: two files pair only as a log (CSV) and the GPX track of the same trip.`,
+  tripUnreadable: (what, msg) => `${what}: its measured trip could not be read: ${msg}`,
+  noCompact: (slot, msg) => `The ${slot === 'calibrate' ? 'calibration' : 'validation'} trip is not in the share link (its 1 Hz copy could not be made: ${msg}).`,
+  tableNoValidation: 'A component table is diagnosed on its own rows: the validation trip is not used.',
+  notRun: (what, msg) => `${what}: the diagnosis could not be run: ${msg}`,
+  diagnosing: (file, vehicle) => `Diagnosing ${file} for ${vehicle}… `,
+  stop: 'Stop',
+  resultComing: (file) => `Diagnosing ${file}: the result appears here.`,
+  empty: 'Upload a measured trip to see where the model and the car disagree, and which unmodelled effect explains the gap. The trip is diagnosed for the vehicle selected under Vehicle.',
+  stoppedLead: 'Stopped: ',
+  stopped: (file) => `the diagnosis of ${file} was stopped before it finished. `,
+  again: 'Diagnose again',
+  failedLead: 'Not diagnosed: ',
+  failedHelp: 'Choose another vehicle or upload another file; your routes and vehicle are kept.',
+  constantsOnly: (fromLink) => ` (its fitted constants only${fromLink ? ', from the link' : ''}: upload the trip to add trips to it or to calibrate another vehicle)`,
+  addTrip: 'Add a trip',
+  verdictNone: 'the model matches this measurement within its noise; no effect is needed.',
+  verdictUnexplained: 'no candidate effect explains the gap well enough.',
+  verdictWords: (words, others) => `${words || 'an effect the model does not include'}${others.length ? `, together with ${others.join(', ')}` : ''}.`,
+  verdictTies: (ties, hint) => ` This trip cannot tell it apart from ${ties.join(' or ')}; ${hint || ''}.`,
+  verdictLead: 'Verdict: ',
+  dashThen: (words) => ` — ${words}`,
+  fittedLead: 'Fitted: ',
+  /** Fitted parameters, `text(p)` each one's `magnitude ± uncertainty`. */
+  params: (ps, text) => ps.map((p) => `${p.name} ${text(p)}`).join('; '),
+  why: (reason) => `Why: ${reason}${/[.!?]$/.test(reason) ? '' : '.'}`,
+  wayBackLead: 'With the way back: ',
+  inParens: (t) => ` (${t})`,
+  wayBackSame: ' — the two trips agree with this one.',
+  wayBackOther: ' — the two trips together name this instead (below, Out and back).',
+  shaftSide: { road: 'Road side: motor shaft energy (logged torque × speed)', powertrain: 'Powertrain side: battery energy on the logged shaft power' },
+  sideCandidates: (label) => `${label} candidates`,
+  shaftHelp: 'The log has the motor torque, so the gap is cut where the road ends: in front of the shaft, road load, mass, wind, tyres and regen; behind it, motor losses and accessories, fitted on the logged shaft power and so free of the road’s uncertainty. Energies in kJ; the two parts add up to the battery gap. An effect found behind the shaft is the verdict; one found in front of it comes second.',
+  roadSide: 'Road side',
+  powertrainSide: 'Powertrain side',
+  measured: 'Measured',
+  kwh3: (kj) => `${num(kwh(kj), 3)} kWh`,
+  model: 'Model',
+  gapBefore: 'Gap before (measured − model)',
+  gapAfter: 'Gap after the verdict’s correction (held-out)',
+  fromLink: 'Recomputed from the 1 Hz copy in the link (the original log is not in the link).',
+  fromStorage: 'Recomputed from the 1 Hz copy saved in this browser (the original log is not kept).',
+  distance: (m, u) => `${num(m * u.dist.f, 2)} ${u.dist.name}`,
+  minutes: (s) => `${duration(s)} min`,
+  ambient: (c) => `mean ambient ${num(c, 1)} °C`,
+  tripFacts: (vehicle, facts) => ` · vehicle ${vehicle} · ${facts.join(' · ')}`,
+  cumTitle: 'Cumulative energy (kWh) along the trip',
+  timeAxis: 'time (min)',
+  line: { measured: 'measured', model: 'model', corrected: 'model with the verdict’s correction', gap: 'measured − model', gapCorrected: 'measured − corrected model' },
+  gapTitle: (window) => `Gap per ${window} s window (kJ), measured − model`,
+  whereH: 'Where the gap is',
+  shaftH: 'Split at the motor shaft',
+  candidatesShaftH: 'Candidate effects for the whole gap (best first)',
+  candidatesH: 'Candidate effects (best first)',
+  foldsWindows: (folds, windows) => `Each effect is fitted on ${folds || 'several'} folds of the ${windows} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.`,
+  discrepancy: (kj) => `of which the calibration’s discrepancy term: ${fix(kj, 0)} kJ`,
+  whereHelp: 'Energies in kJ. The gap is measured − model; its share is of the whole trip’s gap; “gap after” is with the verdict’s correction, each stretch with the parameters fitted on the other folds (held-out).',
+  verdictBadge: 'verdict',
+  tieTitle: 'Scores within 5 % of the verdict: this trip cannot tell it apart from the verdict (e.g. rolling resistance and headwind at one steady speed)',
+  tie: 'tie',
+  magnitude: 'Magnitude',
+  paramLead: (name) => `${name}: `,
+  percent0: (v) => `${fix(v, 0)} %`,
+  zTitle: 'Held-out gain per 60 s block ÷ its standard error: how consistently it predicts unseen stretches better (about 0 = no better than chance)',
+  atBound: (which) => `at bound${which.length ? ` (${which.join(', ')})` : ''}`,
+  calibratedLead: 'Calibrated first on ',
+  stage: (p, text, again) => `${p.name} ${text}${p.at_bound ? ' (at bound)' : ''}${again ? ' on top of the first' : ''}`,
+  noEffect: 'no effect needed',
+  closing: (w) => `; its mean power error kept as ${w > 0 ? '+' : ''}${fix(w, 0)} W`,
+  calibrationGap: (c) => ` — gap on that trip ${pct(c.gap_before_pct)} → ${pct(c.gap_after_pct)} (its noise: ±${num(Math.abs(c.noise_gap_pct), 1)} %). The diagnosis above starts from the calibrated car.`,
+  shaftLead: 'For the split at the motor shaft: ',
+  validatedLead: 'Validated on ',
+  validation: (v) => `: measured ${num(kwh(v.measured_kj), 3)} kWh, model ${num(kwh(v.simulated_kj), 3)} kWh, with the verdict’s correction ${num(kwh(v.corrected_kj), 3)} kWh — gap ${pct(v.gap_before_pct)} → ${pct(v.gap_after_pct)}.`,
+  byRegime: (rows) => ` By regime (kJ): ${rows.map((r) => `${r.regime} ${fix(r.residual_kj, 0)} → ${fix(r.residual_after_kj, 0)}`).join(', ')}.`,
+  sentence: (t) => `${t[0].toUpperCase()}${t.slice(1)}.`,
+  outAndBackLead: 'Out and back: ',
+  outAndBackShaftLead: 'Out and back at the motor shaft (the logged torque): ',
+  extrasH: 'Calibration and validation',
+  notesH: 'Notes',
+  downloadReport: 'Download the report (JSON)',
+  downloadTrip: 'Download the trip (1 Hz CSV)',
+  tableH: (file) => `Component measurement ${file}`,
+  tableFacts: (vehicle, n) => `vehicle ${vehicle} · ${n} rows (energy per Appendix A row)`,
+  rowsH: 'Row by row',
+  foldsRows: (folds) => `Each effect is fitted on ${folds} folds of the rows and scored on the rows left out.`,
+};
+
+// ---------------------------------------------------------------- the route editor (editor.js)
+
+export const EDITOR = {
+  nameLabel: 'Route name',
+  gradeLabel: 'Grade of the next drawn stretch, %',
+  noStop: 'no stop',
+  stopLabel: 'Stop at the end of the next drawn stretch, idle seconds',
+  canvasLabel: (u) => `Speed limit against distance: drag left to right to add a stretch; height = speed limit (${u.speed.name})`,
+  editH: 'Edit drawn route',
+  drawH: 'Draw a route',
+  name: 'Name ',
+  help: (u) => `Drag across the plot to add a stretch: its width is the length, the height where you let go is the speed limit (snaps to 5 ${u.speed.name}). Grade and stop apply to the next stretch you draw; edit any stretch in the table below.`,
+  nextGrade: 'Next stretch grade (%) ',
+  stopAtEnd: 'Stop at its end (idle s) ',
+  quickAdd: 'Quick add: ',
+  speed: (v, u) => `${v} ${u.speed.name}`,
+  addStretch: 'Add stretch',
+  addHill: 'Add hill (+4 % / −4 %, 800 m each)',
+  update: 'Update route',
+  add: 'Add route',
+  cancel: 'Cancel',
+  yAxis: (u) => `speed limit (${u.speed.name})`,
+  stretchTitle: (i, s, u) => `#${i + 1}: ${num(s.length_m * u.dist.f, 2)} ${u.dist.name} at ${num(s.speed_limit_mps * u.speed.f, 0)} ${u.speed.name}, grade ${s.grade_pct} %`,
+  stopTitle: (idle) => `stop, idle ${idle} s`,
+  dragging: (p, u) => `${num(p.len * u.dist.f, 2)} ${u.dist.name} @ ${num(p.v * u.speed.f, 0)} ${u.speed.name}`,
+  hint: 'drag here to draw the first stretch',
+  tableHead: (u) => ['#', `Length (${u.distShort.name})`, `Limit (${u.speed.name})`, 'Grade (%)', 'Stop at end', 'Idle (s)', ''],
+  ofStretch: (label, i) => `${label} of stretch ${i + 1}`,
+  length: 'Length',
+  limit: 'Speed limit',
+  grade: 'Grade',
+  stopOf: (i) => `Stop at the end of stretch ${i + 1}`,
+  idle: 'Idle seconds',
+  up: (i) => `Move stretch ${i + 1} up`,
+  del: (i) => `Delete stretch ${i + 1}`,
+  driven: (route, n, u) => `Driven: ${num(route.distance_m * u.dist.f, 2)} ${u.dist.name} in ${num(route.time_s / 60, 1)} min (${n} nodes).`,
+  elevation: 'Elevation',
+  elevationAxis: (u) => `elevation (${u.distShort.name})`,
+  elevationLine: 'elevation',
+};
+
+// ---------------------------------------------------------------- the page's words
+
+export const T = {
+  // messages and the modules
+  dismissError: 'Dismiss the error', dismiss: 'Dismiss', dismissNotice: 'Dismiss the notice', ok: 'OK',
+  restarted: (what, msg, kept) => `${what} stopped with an internal error (${msg}). It has been restarted; ${kept} are kept.`,
+  model: 'The model', modelKept: 'your routes and vehicle',
+  diagModule: 'The diagnosis and GPX module', diagKept: 'your trips, routes and vehicle',
+  workerFailed: (why) => `The diagnosis module could not be loaded (${why || 'the worker failed to start'}).`,
+  superseded: 'superseded by a newer diagnosis',
+  cannotStart: (msg) => `The page could not start: ${msg}`,
+  tooLarge: (f) => `${f.name}: the file is ${mb(f.size)} MB; at most 50 MB.`,
+  inFile: (file, msg) => `${file}: ${msg}`,
+
+  // the vehicle
+  requiredInputs: 'Required inputs',
+  advancedInputs: 'Advanced overrides (empty = model default)',
+  fieldDefault: 'default',
+  fieldLabel: (label, unit) => label + (unit ? ` (${unit})` : ''),
+  fieldRequired: (path) => `Vehicle field \`${path}\`: a value is required.`,
+  presetOption: (p) => `${p.name}`,
+  variantOption: (p, v) => `   ${p.name} — variant ${v}`,
+  importedOption: 'Imported vehicle',
+  imported: (name) => `Imported: ${name}`,
+  vehicleDesc: (spec, changed) => `${spec.name} — ${spec.powertrain.toUpperCase()}${changed ? `, ${changed} input${changed > 1 ? 's' : ''} changed from the preset` : ''}.`,
+  vehicleTooLarge: (name) => `${name}: a vehicle file is at most 1 MB.`,
+  socRange: (v) => `Initial SOC: expected 0 to 100 %, got ${v}.`,
+
+  // routes
+  routeDefault: 'Route',
+  drawnDefault: 'Drawn route',
+  copyOf: (name) => name + ' (copy)',
+  numbered: (base, k) => `${base} (${k})`,
+  bundledFailed: (file, status) => `Bundled route \`${file}\` could not be loaded (HTTP ${status}).`,
+  bundledListFailed: 'The list of bundled routes could not be loaded.',
+  noRoutes: 'No routes yet: draw one, upload a file or add a bundled route.',
+  routeNameLabel: (i) => `Name of route ${i + 1}`,
+  routeKind: { drawn: 'drawn', bundled: 'bundled', uploaded: 'uploaded' },
+  routeFacts: (kind, r, u) => `${kind} · ${num(r.distance_m * u.dist.f, 2)} ${u.dist.name} · ${duration(r.time_s)} min · ${r.nodes.length} nodes`,
+  edit: 'Edit', duplicate: 'Duplicate', csv: 'CSV', json: 'JSON', remove: 'Remove',
+  duplicateLabel: (name) => `Duplicate ${name}`,
+  downloadLabel: (name, fmt) => `Download ${name} as ${fmt}`,
+  removeLabel: (name) => `Remove ${name}`,
+  outlineLabel: (name) => `Track outline of ${name}`,
+  routeGone: 'That route has been removed meanwhile.',
+
+  // results
+  rankingHead: (u) => ['Rank', 'Route', 'Time', `Distance (${u.dist.name})`, 'Energy (kWh)', `Fuel (${u.fuel.name})`, 'Grid (kWh)', 'SOC-corrected fuel (kWh)', 'Economy', `Wh/${u.dist.name}`, 'GHG (g)', 'PEU (kWh)', 'Score'],
+  rank: (n) => `#${n}`,
+  weightValue: (w) => `${w.toFixed(2)} — ${w < 0.34 ? 'mostly time' : w > 0.66 ? 'mostly energy' : 'balanced'}`,
+  warning: (w, u) => `: ${w.message}, worst ${num(w.worst, 1)}; first at ${num(w.first_distance_m * u.distShort.f, 0)} ${u.distShort.name} (${num(w.first_time_s, 0)} s), ${w.steps} step${w.steps === 1 ? '' : 's'}.`,
+  noteEnd: (note) => `: ${note}.`,
+  addRoutes: 'Add routes to compare.',
+  breakdownTitle: 'Energy at the wheels and every loss, kWh (net over the route)',
+  kwhUnit: 'kWh',
+  xDistance: (u) => `distance (${u.dist.name})`,
+  speedPlot: (u) => `Speed (${u.speed.name})`,
+  elevationPlot: (u) => `Elevation (${u.distShort.name})`,
+  tractivePlot: 'Tractive power (kW)', kw: 'kW',
+  socPlot: 'Battery state of charge (%)', percent: '%',
+  gearPlot: 'Gear', gear: 'gear',
+  modePlot: 'Hybrid mode', mode: 'mode',
+
+  // the share link and storage
+  twoRoutesCalled: (name) => `Two routes are called “${name}”.`,
+  notOpened: (what, msg) => `${what} could not be opened: ${msg} Your current comparison is unchanged.`,
+  couldNotOpen: (what, msg) => `${what} could not be opened: ${msg}`,
+  thisLink: 'This link',
+  savedComparison: 'The comparison saved in this browser',
+  defaultComparison: 'The default comparison',
+  linkLength: (len) => `${count(len)} characters.`,
+  copied: (ok, len) => `${ok ? 'Copied' : 'Select the link above and copy it'}: ${count(len)} characters.`,
+  cannotSimplify: (len) => `The link is ${count(len)} characters, more than the 16 KB a link may have, and no uploaded route can be simplified (drawn and bundled routes are already short). Remove routes to share this comparison.`,
+  simplifiedRoute: (name, o, r, u) => `“${name}”: ${o.nodes.length} → ${r.nodes.length} nodes, distance ${num(o.distance_m * u.dist.f, 3)} → ${num(r.distance_m * u.dist.f, 3)} ${u.dist.name}, time ${duration(o.time_s)} → ${duration(r.time_s)}`,
+  simplified: (k, msgs) => `To fit the share link under 16 KB, uploaded routes were simplified (1 node in ${k} kept, plus every stop): ${msgs.join('; ')}. The results below are for the simplified routes.`,
+  cannotShare: 'This comparison cannot be shared by link: even with the uploaded routes reduced to their stops it needs more than 16 KB. Download the routes (CSV) and share the files instead.',
+  /** What the share link carries of the diagnosis `sh` (its shareable part), at `level` of 'full' | 'trip' | 'none'. */
+  diagLinkInfo({ level, len, fullLen, keep, sh, calibrated }) {
+    const n = count;
+    const kept = keep === 'full' ? ' (this browser keeps it for a reload)' : keep === 'trip' ? ' (this browser keeps the measured trip for a reload)' : ' (it is too long for this browser to keep for a reload, too)';
+    if (level === 'none') return `This diagnosis is not in the share link: with its 1 Hz trip the link would be ${n(fullLen)} characters, more than the 16 KB a link may have. Share the file instead${kept}.`;
+    const what = sh.measured.kind === 'table' ? 'the component table’s text' : 'this trip as a 1 Hz copy (speed, grade and measured power per second)';
+    // Without its trip, a calibration goes in as its fitted constants.
+    const constants = calibrated ? ', with the calibration’s fitted constants (it opens calibrated as here)' : '';
+    if (level === 'trip') {
+      const both = sh.calibrate && sh.validate;
+      const dropped = [sh.calibrate && 'calibration trip', sh.validate && 'validation trip'].filter(Boolean).join(' and ');
+      return `The share link (${n(len)} characters) carries ${what}${constants}, but not the ${dropped} ${both ? 'themselves' : 'itself'}: with ${both ? 'them' : 'it'} it would be ${n(fullLen)} characters, more than 16 KB. Share ${both ? 'those files' : 'that file'} too${sh.calibrate ? ' (to calibrate another vehicle with it)' : ''}.`;
+    }
+    const extras = [sh.calibrate && 'the calibration trip', sh.validate && 'the validation trip'].filter(Boolean);
+    const opened = sh.stopped ? 'opened elsewhere or after a reload, it is there stopped, to be diagnosed with one click' : 'opened elsewhere, the diagnosis is recomputed from it';
+    return `The share link (${n(len)} characters) carries ${what}${extras.length ? ` and ${extras.join(' and ')}, as 1 Hz copies too` : ''}${constants}; ${opened}.`;
+  },
+
+  // event mode
+  loading: 'Loading…',
+  notShown: 'This comparison could not be shown',
+  eventTitle: 'Which route is greener for your car?',
+  eventSubtitle: (routeNames, cases) => `${routeNames.join(' vs ')}${cases.length > 1 ? `, for ${cases.length} vehicles` : `, ${cases[0].vehicle.name}`}`,
+  eventHelp: 'Use the arrow keys or the buttons to go on.',
+  eventEnergy: (s) => `${num(kwh(s.energy_kj), 2)} kWh`,
+  eventTime: (s, u) => `${duration(s.time_s)} min · ${num(s.distance_m * u.dist.f, 1)} ${u.dist.name}`,
+  eventGhg: (s) => `${num(s.ghg_g, 0)} g CO₂e`,
+  /** The first two of a ranking compared: `de` energy saved in %, `dt` time difference in min. */
+  eventVerdict: (best, other, de, dt) => `${best} uses ${num(Math.abs(de), 0)} % ${de >= 0 ? 'less' : 'more'} energy than ${other} and ${Math.abs(dt) < 0.05 ? 'takes about the same time' : `takes ${num(Math.abs(dt), 1)} min ${dt >= 0 ? 'longer' : 'less'}`}.`,
+  eventBreakdown: (name) => `Where the energy goes — ${name}`,
+  eventBarsTitle: 'kWh over the route',
+  eventSummary: 'Summary: energy (kWh)',
+  eventVehicle: 'Vehicle', eventGreener: 'Greener',
+  eventKwh: (kj) => num(kwh(kj), 2),
+  slidePos: (at, n) => `${at + 1} / ${n}`,
+};
