@@ -444,3 +444,86 @@ fn charge_balancing_that_does_not_converge_is_said() {
     assert_eq!(code, 0, "{err}");
     assert!(!out.contains("did not converge"), "{out}");
 }
+
+const COMMANDS: [&str; 7] = ["presets", "simulate", "rank", "diagnose", "pair", "synth", "diagnose-check"];
+
+/// The flags `ecoroute CMD --help` lists (its FLAGS section, without --help).
+fn flags_in_help(cmd: &str) -> Vec<String> {
+    let (code, out, err) = ecoroute(&[cmd, "--help"]);
+    assert_eq!(code, 0, "{cmd} --help: {err}");
+    assert!(err.is_empty(), "{cmd} --help: {err}");
+    let section = out.lines().skip_while(|l| *l != "FLAGS:").skip(1).take_while(|l| !l.is_empty());
+    let flags: Vec<String> = section.filter_map(|l| l.strip_prefix("  --")).map(|l| format!("--{}", l.split([' ', ',']).next().unwrap())).filter(|f| f != "--help").collect();
+    assert!(!flags.is_empty(), "{cmd} --help lists no flags:\n{out}");
+    flags
+}
+
+/// A flag a subcommand does not take is refused before anything runs: exit
+/// code 2, naming the flag and the subcommand and listing what it takes.
+#[test]
+fn a_flag_a_subcommand_does_not_take_is_refused() {
+    let (code, out, err) = ecoroute(&["simulate", "--vehicle", "camaro-bev", "--route", "routes/cycles/udds.csv", "--calibrate", "tests/e2e/fixtures/i3-hwfet-calibration.csv"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.is_empty(), "{out}");
+    let first = err.lines().next().unwrap();
+    assert_eq!(first, "ecoroute: simulate does not take --calibrate; it takes --vehicle, --route, --soc, --charge-balance, --model, --set, --trace and --json (`ecoroute simulate --help` says what each does)");
+    assert!(err.contains("USAGE:\n  ecoroute simulate --vehicle") && !err.contains("ecoroute diagnose"), "only simulate's usage follows:\n{err}");
+    for (args, refused) in [
+        (&["presets", "--vehicle", "i3-2014"][..], "--vehicle"),
+        (&["rank", "--vehicle", "camaro-bev", "--weight", "1", "--trace", "routes/cycles/udds.csv"], "--trace"),
+        (&["diagnose", "--vehicle", "i3-2014", "--measured", "tests/e2e/fixtures/i3-udds-heater-2500w.csv", "--soc", "50"], "--soc"),
+        (&["pair", "--measured", "tests/fixtures/pair/i3-udds-heater-log.csv", "--track", "tests/fixtures/pair/i3-udds-heater-track.gpx", "--json"], "--json"),
+        (&["synth", "--vehicle", "i3-2014", "--route", "routes/cycles/udds.csv", "--model", "thesis"], "--model"),
+        (&["diagnose-check", "--quick", "--vehicle", "i3-2014"], "--vehicle"),
+        (&["simulate", "--vehicle", "camaro-bev", "--route", "routes/cycles/udds.csv", "--no-such-flag"], "--no-such-flag"),
+        (&["simulate", "--vehicle", "camaro-bev", "--route", "routes/cycles/udds.csv", "-x"], "-x"),
+    ] {
+        let (code, out, err) = ecoroute(args);
+        assert_eq!(code, 2, "{args:?}: {out}");
+        assert!(out.is_empty(), "{args:?} ran: {out}");
+        assert!(err.starts_with(&format!("ecoroute: {} does not take {refused}; it takes ", args[0])), "{args:?}: {err}");
+    }
+    let (_, _, err) = ecoroute(&["presets", "--vehicle", "i3-2014"]);
+    assert!(err.starts_with("ecoroute: presets does not take --vehicle; it takes --json (`ecoroute presets --help`"), "{err}");
+    let (_, _, err) = ecoroute(&["rank", "--trace"]);
+    assert!(err.contains("it takes --vehicle, --weight, --objective, --soc, --charge-balance, --model, --set, --json, --route and ROUTE..."), "{err}");
+    // A flag it takes is not refused (the run fails later, for what is missing).
+    let (code, _, err) = ecoroute(&["simulate", "--trace"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--vehicle is required") && !err.contains("does not take"), "{err}");
+}
+
+/// Each subcommand has its own `--help`: its synopsis and the flags it takes,
+/// only those (every other subcommand's flag is refused by it); the whole
+/// usage is still `ecoroute --help`.
+#[test]
+fn each_subcommand_has_its_own_help() {
+    let all: Vec<(&str, Vec<String>)> = COMMANDS.iter().map(|c| (*c, flags_in_help(c))).collect();
+    for (cmd, flags) in &all {
+        let (code, usage, _) = ecoroute(&[cmd, "--help"]);
+        assert_eq!(code, 0);
+        assert!(usage.starts_with(&format!("ecoroute {cmd}: ")) && usage.contains(&format!("USAGE:\n  ecoroute {cmd} ")), "{cmd}:\n{usage}");
+        // -h is the same, anywhere on the line.
+        let (code, short, _) = ecoroute(&[cmd, "--json", "-h"]);
+        if flags.contains(&"--json".to_string()) {
+            assert_eq!((code, &short), (0, &usage), "{cmd} --json -h");
+        }
+        // Every flag another subcommand takes and this one does not is refused.
+        let others: std::collections::BTreeSet<&String> = all.iter().flat_map(|(_, f)| f).filter(|f| !flags.contains(f)).collect();
+        assert!(!others.is_empty());
+        for flag in others {
+            let (code, out, err) = ecoroute(&[cmd, flag, "1"]);
+            assert_eq!(code, 2, "{cmd} {flag}: {out}");
+            assert!(err.starts_with(&format!("ecoroute: {cmd} does not take {flag}; it takes ")), "{cmd} {flag}: {err}");
+            assert!(out.is_empty() && !usage.contains(&format!("\n  {flag} ")), "{cmd} --help lists {flag}");
+        }
+    }
+    let help = |cmd: &str| all.iter().find(|(c, _)| *c == cmd).unwrap().1.clone();
+    assert_eq!(help("presets"), ["--json"]);
+    assert_eq!(help("pair"), ["--measured", "--track"]);
+    assert!(help("diagnose").contains(&"--calibrate".to_string()) && !help("diagnose").contains(&"--soc".to_string()));
+    assert!(help("synth").contains(&"--set".to_string()) && !help("synth").contains(&"--model".to_string()));
+    let (code, out, _) = ecoroute(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("ecoroute: route energy") && COMMANDS.iter().all(|c| out.contains(&format!("  ecoroute {c} "))), "{out}");
+}
