@@ -131,7 +131,7 @@ fn ranking(c: &mut Criterion) {
 /// model runs of the 1370 s trip); and the preparation alone.
 fn diagnosis(c: &mut Criterion) {
     use ecoroute::diagnosis::{diagnose, Adjusted, TripData};
-    use ecoroute::synth::{self, Injection, Noise, SynthCar, Target};
+    use ecoroute_synth::{self as synth, Injection, Noise, SynthCar, Target};
     let spec = ecoroute::presets::preset("i3-2014").unwrap();
     let v = Vehicle::from_spec(&spec).unwrap();
     let t = synth::generate(&SynthCar::from_spec(&spec).unwrap(), &Target::from_route(&route("routes/cycles/udds.csv")), Injection::AccessoryPower { watts: 2500.0 }, Noise { level: 1.0 }, 3);
@@ -144,7 +144,7 @@ fn diagnosis(c: &mut Criterion) {
     // The same with the vehicle calibrated as the withheld-effect check does
     // (its discrepancy term and drift whitening on every model run).
     let car = SynthCar::from_spec(&spec).unwrap();
-    let cal = synth::generate(&car, &ecoroute::diagnosis::check::calibration_target(), Injection::None, Noise { level: 1.0 }, 1000);
+    let cal = synth::generate(&car, &ecoroute_lab::check::calibration_target(), Injection::None, Noise { level: 1.0 }, 1000);
     let (adj, _) = ecoroute::diagnosis::calibrate(&v, &ecoroute::io::measured::parse("cal.csv", &cal.csv).unwrap()).unwrap();
     g.bench_function("diagnose_udds_trip_calibrated", |b| b.iter(|| diagnose(&adj, black_box(&trip), None).unwrap()));
     // With the same road driven back as the second trip: validated on it

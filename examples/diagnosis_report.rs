@@ -65,7 +65,7 @@ fn main() {
     let mut out = String::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     // 1. The withheld-effect check.
-    let r = diagnosis::check::run(&["i3-2014", "camry-2018"], 1.0, false).unwrap();
+    let r = ecoroute_lab::check::run(&["i3-2014", "camry-2018"], 1.0, false).unwrap();
     writeln!(out, "## Withheld-effect check (noise level 1, {} trips)\n", r.cases.len()).unwrap();
     for c in &r.calibrations {
         writeln!(out, "- calibration on {}: {}", c.trip, cal_text(c)).unwrap();
@@ -81,7 +81,7 @@ fn main() {
     writeln!(out, "| the effect is the verdict or one of its ties | {:.1} % | (not a target) |", r.identified_or_tied_pct).unwrap();
     // Per vehicle and per effect.
     writeln!(out, "\n| vehicle | injected | trips | identified | median magnitude error | median gap before → after |\n|---|---|---|---|---|---|").unwrap();
-    let mut keys: Vec<(String, String)> = r.cases.iter().map(|c| (c.vehicle.clone(), c.injected.clone())).collect();
+    let mut keys: Vec<(String, String)> = r.cases.iter().map(|c| (c.vehicle.clone(), c.injected.to_string())).collect();
     keys.sort();
     keys.dedup();
     let median = |mut v: Vec<f64>| {
@@ -166,7 +166,7 @@ fn main() {
                     out,
                     "| {t} | {truth:.2} | {c} | {:+.1} % | {} | {} | {} | {} | {} |",
                     d.gap_before_pct,
-                    if d.verdict_effects.len() > 1 { format!("{} ({})", d.verdict, d.verdict_effects.join("+")) } else { d.verdict.clone() },
+                    if d.verdict_effects.len() > 1 { format!("{} ({})", d.verdict, d.verdict_effects.iter().map(|e| e.name()).collect::<Vec<_>>().join("+")) } else { d.verdict.to_string() },
                     fitted.map_or("–".into(), |f| format!("{f:.2}")),
                     fitted.map_or("–".into(), |f| format!("{:+.0} %", 100.0 * (f - truth) / truth)),
                     split_text(&d),

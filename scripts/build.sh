@@ -8,16 +8,22 @@ ensure_wasm_target
 ensure_wasm_bindgen
 ensure_node_modules
 
-# Two modules: the route comparison (loaded with the page) and the diagnosis
-# view (loaded when that view is first opened), so the first load stays small.
-cargo build --profile wasm --lib --target wasm32-unknown-unknown
-# The diagnosis module is built for speed, the route module for size (see the
-# profiles in Cargo.toml and docs/performance.md).
-cargo build --profile wasm-diagnose --lib --target wasm32-unknown-unknown --features diagnose-module --target-dir target/wasm-diagnose
+# Two modules, one crate each: the route comparison (crates/wasm-route, loaded
+# with the page) and the diagnosis view (crates/wasm-diagnose, loaded when that
+# view is first opened), so the first load stays small. The diagnosis module is
+# built for speed, the route module for size (the profiles in Cargo.toml and
+# docs/performance.md).
+# The route module as a cdylib alone: its manifest also lists rlib (its
+# wasm-bindgen tests link it), and a lib built as both is not fully
+# link-time optimized (154 KB gzipped as both, 138 KB alone). The diagnosis
+# module, built for speed, is built as both: alone it is 351 KB instead of
+# 330 KB (speed not measured; docs/decisions.md).
+cargo rustc --profile wasm --target wasm32-unknown-unknown -p ecoroute-wasm-route --lib --crate-type cdylib
+cargo build --profile wasm-diagnose --target wasm32-unknown-unknown -p ecoroute-wasm-diagnose
 rm -rf dist
 mkdir -p dist/pkg dist/pkg-diagnose
-wasm-bindgen --target web --no-typescript --out-dir dist/pkg target/wasm32-unknown-unknown/wasm/ecoroute.wasm
-wasm-bindgen --target web --no-typescript --out-dir dist/pkg-diagnose target/wasm-diagnose/wasm32-unknown-unknown/wasm-diagnose/ecoroute.wasm
+wasm-bindgen --target web --no-typescript --out-name ecoroute --out-dir dist/pkg target/wasm32-unknown-unknown/wasm/ecoroute_wasm_route.wasm
+wasm-bindgen --target web --no-typescript --out-name ecoroute --out-dir dist/pkg-diagnose target/wasm32-unknown-unknown/wasm-diagnose/ecoroute_wasm_diagnose.wasm
 # npm's binaryen, never Debian's (v108 writes wasm that fails to load).
 wasm_features="--strip-debug --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals"
 node_modules/.bin/wasm-opt -Oz --converge $wasm_features dist/pkg/ecoroute_bg.wasm -o dist/pkg/ecoroute_bg.wasm

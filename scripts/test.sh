@@ -19,8 +19,15 @@ ensure_chromium
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 
+echo "== layers: crate dependencies and module cycles (ARCHITECTURE.md)"
+python3 scripts/layers.py
+
 echo "== cargo test (host)"
-cargo test --release --all-targets 2>&1 | tee -a "$log"
+# The lab's research probes (crates/lab/examples) are development tools: built
+# here so they keep compiling, not run.
+cargo test --release --workspace --all-targets --exclude ecoroute-lab 2>&1 | tee -a "$log"
+cargo test --release -p ecoroute-lab --lib --tests 2>&1 | tee -a "$log"
+cargo build --release -p ecoroute-lab --examples
 
 echo "== validation report is current"
 cargo run --release --quiet --example validation -- --check docs/validation.md
@@ -29,8 +36,9 @@ echo "== accuracy report is current"
 cargo run --release --quiet --example accuracy -- --check docs/accuracy.md
 
 echo "== wasm boundary (wasm-bindgen-test: Node, then headless Chromium)"
-cargo test --profile wasm --target wasm32-unknown-unknown --test wasm_node 2>&1 | tee -a "$log"
-CHROMEDRIVER=/usr/bin/chromedriver cargo test --profile wasm --target wasm32-unknown-unknown --test wasm_browser 2>&1 | tee -a "$log"
+cargo test --profile wasm --target wasm32-unknown-unknown -p ecoroute-wasm-route --test wasm_node 2>&1 | tee -a "$log"
+cargo test --profile wasm-diagnose --target wasm32-unknown-unknown -p ecoroute-wasm-diagnose --test wasm_node 2>&1 | tee -a "$log"
+CHROMEDRIVER=/usr/bin/chromedriver cargo test --profile wasm --target wasm32-unknown-unknown -p ecoroute-wasm-route --test wasm_browser 2>&1 | tee -a "$log"
 
 echo "== build dist/ and test the page end to end"
 bash scripts/build.sh

@@ -1,31 +1,17 @@
 //! ecoroute: the backward-facing, node-based powertrain energy model of
 //! Tamaro (Virginia Tech), "Vehicle Powertrain Model to Predict Energy
 //! Consumption for Ecorouting Purposes", for conventional vehicles, BEVs and
-//! parallel PHEVs. Equation and table numbers in comments refer to it.
+//! parallel PHEVs, with its readers, the sim-to-real diagnosis and the JSON
+//! API of the page.
 //!
-//! The library does no I/O and has no platform code: it compiles unchanged
-//! for the host and for `wasm32-unknown-unknown`.
+//! A facade over the layers in `crates/` (ARCHITECTURE.md): the `ecoroute`
+//! command, the tests and the reports use the layers through it. The
+//! development tools (`ecoroute-lab`, `ecoroute-synth`) are not part of it.
 
-pub mod api;
-pub mod balance;
-pub mod components;
-pub mod diagnosis;
-pub mod error;
-pub mod fuel;
-pub mod glider;
-pub mod io;
-pub mod model;
-pub mod powertrain;
-pub mod presets;
-pub mod profile;
-pub mod rank;
-pub mod route;
-pub mod sim;
-pub mod synth;
-pub mod units;
-pub mod vehicle;
-#[cfg(target_arch = "wasm32")]
-pub mod wasm;
+pub use ecoroute_api as api;
+pub use ecoroute_diagnosis as diagnosis;
+pub use ecoroute_io as io;
+pub use ecoroute_model::{balance, components, error, flows, form, fuel, glider, model, numeric, powertrain, presets, profile, rank, route, sim, units, vehicle};
 
 pub use error::{Error, Result};
 pub use route::{Node, Route};

@@ -101,9 +101,15 @@ fn a_saved_calibration_diagnoses_as_calibrating_again() {
     let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "leaf-2013", "--calibration", &saved, "--measured", trip]);
     assert_eq!(code, 1);
     assert!(err.contains("i3-calibration.json") && err.contains("another vehicle"), "{err}");
-    let (code, _, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibration", &saved, "--calibrate", cal, "--measured", trip]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("not both"), "{err}");
+    // With the calibration trip too, the page's rule: the saved calibration
+    // is used for the vehicle it was fitted for ...
+    let (code, both, err) = ecoroute(&["diagnose", "--vehicle", "i3-2014", "--calibration", &saved, "--calibrate", cal, "--measured", trip, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(both, reused);
+    // ... and for another vehicle the trip is calibrated on again.
+    let (code, leaf, err) = ecoroute(&["diagnose", "--vehicle", "leaf-2013", "--calibration", &saved, "--calibrate", cal, "--measured", trip, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(leaf.contains("\"calibration\""), "{leaf}");
 }
 
 /// A logged drive is a route too: a synthetic i3 log (battery and ambient

@@ -1,10 +1,10 @@
 //! The diagnosis' machinery: effects, fitting, choosing, errors. The proof on
 //! independent data (synthetic trips from `synth`, real trips) is in
-//! tests/diagnosis_check.rs; here the model is its own "measurement", so a
+//! crates/lab/tests/diagnosis_check.rs; here the model is its own "measurement", so a
 //! fit must find exactly what was put in (a test of the fitting, not a
 //! golden value).
 
-use ecoroute::diagnosis::effects::EffectKind;
+use ecoroute::diagnosis::effects::{EffectKind, Verdict};
 use ecoroute::diagnosis::{carry_reading, diagnose, diagnose_with, table, Adjusted, Carry, TurnedWind};
 use ecoroute::io::{measured, route_csv};
 use ecoroute::sim::{simulate, SimOptions, Step};
@@ -21,6 +21,10 @@ fn cycle(name: &str) -> Route {
 
 /// The model's own trip on a cycle as a 10 Hz measured-trip CSV: speed
 /// interpolated linearly, the channel's power held over each step.
+fn verdict(name: &str) -> Verdict {
+    Verdict::parse(name).expect("a verdict")
+}
+
 fn model_trip_csv(v: &Vehicle, r: &Route, effects: &[(EffectKind, f64)]) -> String {
     model_trip_csv_logging(v, r, effects, false)
 }
@@ -185,7 +189,7 @@ fn a_cold_days_road_load_is_the_ambient_temperatures_not_an_effect() {
 /// swing the compared energy. Summed one to one, the camaro-phev's own US06
 /// was +3.9 % off and `unexplained`, with a 2 kW load `unexplained`, and its
 /// HWFET with a 5 m/s headwind was called `rolling_resistance`
-/// (`examples/phev_own_trips`: 24 of 45 cases named right, 39 weighted).
+/// (`crates/lab/examples/phev_own_trips.rs`: 24 of 45 cases named right, 39 weighted).
 #[test]
 fn a_phevs_own_trip_is_diagnosed_on_its_fuel_equivalent_energy() {
     let v = vehicle("camaro-phev");
@@ -449,7 +453,7 @@ fn effects_a_steady_cruise_cannot_separate_are_reported_as_ties() {
     let csv = with_power_noise(&model_trip_csv(&v, &cycle("udds"), &[(EffectKind::RollingResistance, 1.3)]), 3.0);
     let d = diagnose(&Adjusted::new(&v), &measured::parse("udds.csv", &csv).unwrap(), None).unwrap();
     assert_eq!(d.verdict, "rolling_resistance", "{}", d.verdict_reason);
-    assert!(!d.verdict_ties.contains(&"headwind".to_string()), "UDDS ties {:?}", d.verdict_ties);
+    assert!(!d.verdict_ties.iter().any(|t| t == "headwind"), "UDDS ties {:?}", d.verdict_ties);
     assert!(!d.verdict_hint_way_back, "{:?}", d.verdict_hint);
     assert_eq!(d.verdict_hint.is_some(), !d.verdict_ties.is_empty(), "{:?} with ties {:?}", d.verdict_hint, d.verdict_ties);
 }
@@ -511,8 +515,8 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
     assert_eq!(jw.params.len(), 1, "{}", jw.text);
     assert!((jw.params[0].magnitude - 4.0).abs() < 0.3, "{}", jw.text);
     assert!(!jw.ties.iter().any(|t| t == "rolling_resistance" || t == "aero_drag"), "{}", jw.text);
-    let named = |j: &ecoroute::diagnosis::out_and_back::OutAndBack| std::iter::once(j.verdict.clone()).chain(j.ties.iter().cloned()).collect::<Vec<_>>();
-    assert!(named(jt).contains(&"rolling_resistance".to_string()) && !named(jt).contains(&"headwind".to_string()), "{}", jt.text);
+    let named = |j: &ecoroute::diagnosis::out_and_back::OutAndBack| std::iter::once(j.verdict.name()).chain(j.ties.iter().map(|t| t.name())).collect::<Vec<_>>();
+    assert!(named(jt).contains(&"rolling_resistance") && !named(jt).contains(&"headwind"), "{}", jt.text);
     for j in [jt, jw] {
         assert!(j.out_gap_before_pct > 4.0 && j.back_gap_before_pct.abs() > 4.0 && j.out_gap_after_pct.abs() < 1.0 && j.back_gap_after_pct.abs() < 1.0, "{}", j.text);
         assert!(j.text.contains("out and back"), "{}", j.text);
@@ -522,7 +526,7 @@ fn the_same_road_driven_back_tells_a_headwind_from_tyres() {
 
 #[test]
 fn a_validation_is_read_against_the_second_trips_noise_band() {
-    let r = |v: &str, b: f64, a: f64| carry_reading(v, &[], b, a, 3.0, None).0;
+    let r = |v: &str, b: f64, a: f64| carry_reading(verdict(v), &[], b, a, 3.0, None).0;
     assert_eq!(r("mass", 8.0, 1.0), Some(Carry::CarriesOver));
     assert_eq!(r("mass", 8.0, -2.9), Some(Carry::CarriesOver));
     assert_eq!(r("mass", 8.0, 4.0), Some(Carry::InPart));
@@ -532,15 +536,15 @@ fn a_validation_is_read_against_the_second_trips_noise_band() {
     // Nothing fitted: nothing to carry.
     assert_eq!(r("none", 5.0, 5.0), None);
     assert_eq!(r("unexplained", 5.0, 5.0), None);
-    assert!(carry_reading("none", &[], 5.0, 5.0, 3.0, None).1.contains("no effect was fitted"));
+    assert!(carry_reading(verdict("none"), &[], 5.0, 5.0, 3.0, None).1.contains("no effect was fitted"));
     // The turned wind read against the band and the plain gap.
-    let turned = |g: f64| carry_reading("headwind", &[], -9.0, -20.0, 3.0, Some(TurnedWind { headwind_mps: 4.0, gap_after_pct: g })).1;
+    let turned = |g: f64| carry_reading(verdict("headwind"), &[], -9.0, -20.0, 3.0, Some(TurnedWind { headwind_mps: 4.0, gap_after_pct: g })).1;
     assert!(turned(0.5).contains("explains the second trip"), "{}", turned(0.5));
     assert!(turned(-4.0).contains("explains part of it"), "{}", turned(-4.0));
     assert!(turned(6.0).contains("does not explain it"), "{}", turned(6.0));
     // A wind among the first trip's ties is named as a reason.
-    assert!(carry_reading("rolling_resistance", &["headwind".to_string()], 8.0, -9.0, 3.0, None).1.contains("wind that turned"));
-    assert!(!carry_reading("rolling_resistance", &[], 8.0, -9.0, 3.0, None).1.contains("wind"));
+    assert!(carry_reading(verdict("rolling_resistance"), &[EffectKind::Headwind], 8.0, -9.0, 3.0, None).1.contains("wind that turned"));
+    assert!(!carry_reading(verdict("rolling_resistance"), &[], 8.0, -9.0, 3.0, None).1.contains("wind"));
 }
 
 /// On the independent generator's trips (its own tyre law, its battery at
@@ -550,7 +554,7 @@ fn a_validation_is_read_against_the_second_trips_noise_band() {
 /// road load is taken for part of the heater.
 #[test]
 fn a_heater_on_a_cold_day_is_found_with_its_size_when_the_ambient_is_logged() {
-    use ecoroute::synth::{generate, Injection, Noise, SynthCar, Target};
+    use ecoroute_synth::{generate, Injection, Noise, SynthCar, Target};
     let v = vehicle("i3-2014");
     let mut spec = presets::preset("i3-2014").unwrap().in_form(ecoroute::model::Form::Thesis);
     let warm = SynthCar::from_spec(&spec).unwrap();
@@ -586,8 +590,8 @@ fn a_heater_on_a_cold_day_is_found_with_its_size_when_the_ambient_is_logged() {
 /// burns more than the model's at the same speed, stay).
 #[test]
 fn a_logged_engine_speed_takes_the_shift_schedule_out_of_the_gap() {
-    use ecoroute::diagnosis::check::calibration_target;
-    use ecoroute::synth::{generate, Injection, Noise, SynthCar, Target};
+    use ecoroute_lab::check::calibration_target;
+    use ecoroute_synth::{generate, Injection, Noise, SynthCar, Target};
     let v = vehicle("camry-2018");
     let spec = presets::preset("camry-2018").unwrap().in_form(ecoroute::model::Form::Thesis);
     let routes = [("routes/cycles/udds.csv", 0.8), ("routes/thesis/town1.csv", 0.8), ("routes/cycles/hwfet.csv", 1.0), ("routes/thesis/bypass1.csv", 1.0)];

@@ -207,6 +207,8 @@ fn impossible_vehicles_are_refused_naming_the_field() {
         ("camaro-bev", Box::new(|s| s.battery.as_mut().unwrap().capacity_kwh = -5.0), "battery.capacity_kwh"),
         ("camaro-conv", Box::new(|s| s.transmission.as_mut().unwrap().gear_ratios = vec![3.0, 2.0, 1.0]), "transmission.gear_ratios"),
         ("camaro-conv", Box::new(|s| s.engine.as_mut().unwrap().displacement_l = f64::NAN), "engine.displacement_l"),
+        // An N/V that would make the top gear no taller than the one below it.
+        ("insight-2010", Box::new(|s| s.transmission.as_mut().unwrap().n_per_v_rpm_per_mph = Some(60.0)), "transmission.n_per_v_rpm_per_mph"),
         ("camaro-phev", Box::new(|s| s.control = None), "control"),
         ("camaro-bev", Box::new(|s| s.powertrain = PowertrainKind::Conventional), "engine"),
     ];
@@ -222,7 +224,7 @@ fn impossible_vehicles_are_refused_naming_the_field() {
 
 #[test]
 fn an_accessory_load_the_diagnosis_adds_costs_an_engine_no_fuel_while_it_brakes() {
-    // `overrun_accessory_w` (the diagnosis' accessory_power effect): while a
+    // `extra_accessory_w` (the diagnosis' accessory_power effect): while a
     // conventional car brakes, the braking power drives it (the friction
     // brakes take that much less) and the fuel is the thesis' braking fuel;
     // while it drives or idles, the engine supplies it as `accessory_w`.
@@ -231,7 +233,7 @@ fn an_accessory_load_the_diagnosis_adds_costs_an_engine_no_fuel_while_it_brakes(
     // The thesis form, which the diagnosis runs on (its own overrun has no
     // fuel cut-off; the default form's is checked by the sub-model test).
     let base = Vehicle::from_spec(&presets::preset("camry-2018").unwrap().in_form(Form::Thesis)).unwrap();
-    let added = Vehicle { overrun_accessory_w: 2000.0, ..base.clone() };
+    let added = Vehicle { extra_accessory_w: 2000.0, ..base.clone() };
     let on_engine = Vehicle { accessory_w: base.accessory_w + 2000.0, ..base.clone() };
     let (a, b, c) = (simulate(&base, &r, &opts).unwrap(), simulate(&added, &r, &opts).unwrap(), simulate(&on_engine, &r, &opts).unwrap());
     let mut braking = 0;
@@ -257,7 +259,7 @@ fn an_accessory_load_the_diagnosis_adds_costs_an_engine_no_fuel_while_it_brakes(
     // Battery cars draw it as any accessory load.
     for id in ["i3-2014", "camaro-phev"] {
         let v = Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap();
-        let added = Vehicle { overrun_accessory_w: 2000.0, ..v.clone() };
+        let added = Vehicle { extra_accessory_w: 2000.0, ..v.clone() };
         let on = Vehicle { accessory_w: v.accessory_w + 2000.0, ..v.clone() };
         assert_eq!(simulate(&added, &r, &opts).unwrap().balance, simulate(&on, &r, &opts).unwrap().balance, "{id}");
     }
@@ -376,6 +378,7 @@ fn each_sub_model_switch_moves_its_own_loss() {
         ("i3-2014", "regen", "friction_brake_loss"),
         ("camry-2018", "transmission", "transmission_loss"),
         ("camry-2018", "overrun", "engine_decel_loss"),
+        ("insight-2010", "gearing", "engine_loss"),
     ] {
         let (d, t) = (run(id, None), run(id, Some(sub)));
         assert!((d(row) - t(row)).abs() > 1.0, "{id} {sub}: {row} {} vs {}", d(row), t(row));

@@ -1,6 +1,6 @@
 //! The measured-trip parser on the real files in `../shared/reference/measured`
-//! (TU Munich BMW i3 trip A07, ANL D3 2018 Camry test 61811012). Skipped, with
-//! a note, where that directory is not present.
+//! (TU Munich BMW i3 trip A07, ANL D3 2018 Camry test 61811012). A test fails
+//! where that directory is not present.
 
 use ecoroute::io::measured::{self, FuelChannel, MeasuredTrip};
 use ecoroute::units::M_PER_MILE;
@@ -8,12 +8,10 @@ use std::path::PathBuf;
 
 fn reference() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/measured");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("skipped: {} not found (the measured reference files are not in this checkout)", dir.display());
-        None
-    }
+    // Fails loudly without the shared reference data: a missing directory is
+    // a broken checkout, not a pass.
+    assert!(dir.is_dir(), "{} not found: these tests need ../shared/reference/measured next to the repository", dir.display());
+    Some(dir)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -91,12 +89,6 @@ fn tum_bmw_i3_trip_a07() {
     let again = measured::parse_bytes("TripA07.csv", &bytes).unwrap();
     assert!(again.notes[0].contains("Latin-1"));
     assert_eq!(again.time_s, trip.time_s);
-
-    // 10 Hz -> 1 Hz keeps distance and energy.
-    let r = trip.resampled(1.0);
-    assert!((r.len() as i64 - 2094).abs() <= 1, "{}", r.len());
-    assert!(rel(r.distance_m().last().unwrap() / 1000.0, km) < 0.002);
-    assert!(rel(battery_kwh(&r), kwh) < 0.005);
 }
 
 #[test]

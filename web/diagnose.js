@@ -7,7 +7,7 @@ import { el, clear, $, download } from './dom.js';
 import { num, duration, kwh, fix, pct, DIAG_GROUPS as GROUPS, DIAG_CHANNELS as CHANNELS, MODE_WORDS, T, DIAG as D } from './text.js';
 import { MAX_UPLOAD } from './state.js';
 import { lineChart } from './chart.js';
-import { EFFECT_WORDS, paramText, looksLikeTable, isTrack } from './rust-copies.js';
+import { paramText } from './rust-copies.js';
 
 /** A chosen file's bytes, refused over MAX_UPLOAD. */
 async function readUpload(f) {
@@ -117,7 +117,10 @@ export class DiagnosisView {
       const several = (n) => D.severalFiles(n, slot === 'calibrate');
       if (files.length > 2 && slot !== 'calibrate') throw new Error(several(files.length));
       const all = await Promise.all(files.map(readUpload));
-      const tracks = all.filter(isTrack);
+      // Which of them is a GPX track: the model's rule (`route_format`).
+      const head = (x) => new TextDecoder().decode(x.bytes.subarray(0, 512));
+      const isTrack = await Promise.all(all.map(async (x) => (await this.d.callDiagnosis('route_format', x.name, head(x))) === 'gpx'));
+      const tracks = all.filter((_, i) => isTrack[i]);
       if (all.length === 1) item = { file: all[0].name, bytes: all[0].bytes };
       else if (slot === 'calibrate' && tracks.length === 0) {
         const text = await this.d.callDiagnosis('join_trips', all);
@@ -125,7 +128,7 @@ export class DiagnosisView {
       } else {
         if (all.length > 2) throw new Error(several(all.length));
         if (tracks.length !== 1) throw new Error(D.notAPair(all.map((x) => x.name)));
-        const [track, log] = isTrack(all[0]) ? all : [all[1], all[0]];
+        const [track, log] = isTrack[0] ? all : [all[1], all[0]];
         const text = await this.d.callDiagnosis('pair_track', log.name, log.bytes, track.name, track.bytes);
         item = { file: `${log.name} + ${track.name}`, bytes: new TextEncoder().encode(text) };
       }
@@ -245,8 +248,9 @@ export class DiagnosisView {
     const notes = [];
     try {
       const req = { vehicle, measured_file: next.measured.file };
-      // A component table (`route,quantity,measured`) names drive cycles: give it the bundled ones.
-      if (looksLikeTable(next.measured.bytes)) req.routes = await bundledCycles();
+      // A component table (`route,quantity,measured`) names drive cycles: the
+      // bundled ones go with every request, and the model reads what it is.
+      req.routes = await bundledCycles();
       if (seq !== this.seq) return false;
       if (next.calibrate) req.calibrate_file = next.calibrate.file;
       // The model uses the calibration's result when it is for this vehicle, else calibrates on the trip.
@@ -423,7 +427,7 @@ export class DiagnosisView {
     let words;
     if (d.verdict === 'none') words = D.verdictNone;
     else if (d.verdict === 'unexplained') words = D.verdictUnexplained;
-    else words = D.verdictWords(EFFECT_WORDS[d.verdict], others);
+    else words = D.verdictWords(d.verdict_words, others);
     const ties = d.verdict_ties || [];
     if (ties.length) words += D.verdictTies(ties, d.verdict_hint);
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';

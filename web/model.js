@@ -1,4 +1,4 @@
-// The page's side of the WebAssembly boundary (src/wasm.rs). Structured data
+// The page's side of the WebAssembly boundary (crates/wasm-route/src/lib.rs). Structured data
 // crosses as JSON text (JSON.stringify here, serde_json in the module: far
 // cheaper than building objects field by field across the boundary); route
 // nodes go in and plot series come out as one Float64Array each. Every
@@ -122,6 +122,7 @@ export function wrapOnDemand(m) {
       return m.join_trips(S(files.map((f) => f.name)), new Uint32Array(files.map((f) => f.bytes.length)), data);
     },
     parse_gpx: (file, text) => J(m.parse_gpx(file, text)),
+    route_format: (file, text) => m.route_format(file, text.trimStart().slice(0, 256)),
     parse_route_bytes: (file, bytes) => J(m.parse_route_bytes(file, bytes)),
   };
 }

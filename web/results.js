@@ -47,7 +47,7 @@ const dash = '–';
 /**
  * The ranking table's figure columns, after Rank and Route (headings in text.js
  * `T.rankingHead`, same order): `k` the cell's data-k, `objective` the model's
- * objective (src/rank.rs `Objective`) the column shows, `cell(s, u)` its text for summary `s`.
+ * objective (crates/model/src/rank.rs `Objective`) the column shows, `cell(s, u)` its text for summary `s`.
  */
 const COLUMNS = [
   { k: 'time', cell: (s) => duration(s.time_s) },

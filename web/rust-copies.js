@@ -8,7 +8,7 @@ import { num, fix } from './text.js';
 export const isObj = (o) => o !== null && typeof o === 'object' && !Array.isArray(o);
 
 /**
- * Copy of `vehicle::merge` (src/vehicle.rs; RFC 7386-style: objects merge
+ * Copy of `vehicle::merge` (crates/model/src/vehicle.rs; RFC 7386-style: objects merge
  * recursively, `null` removes, anything else replaces), on a copy of `base`.
  * Would be: `merge_vehicle(base: &str, patch: &str) -> Result<String, JsError>`.
  */
@@ -43,7 +43,7 @@ export function diff(base, cur) {
  * `s` as the model runs it in `form`: thesis sets `model.form`; default
  * leaves it out (a spec without one runs the default form). Sub-models an
  * imported vehicle sets apart (`model.motor`, ...) stay as it sets them.
- * Near-copy of `VehicleSpec::in_form` (src/vehicle.rs), which differs: it
+ * Near-copy of `VehicleSpec::in_form` (crates/model/src/vehicle.rs), which differs: it
  * resets the sub-models and always writes the form. Would be:
  * `spec_in_form(spec: &str, form: &str) -> Result<String, JsError>` with these semantics.
  */
@@ -56,7 +56,7 @@ export function inForm(s, form) {
 }
 
 /**
- * Copy of `diagnosis::digits_for` (src/diagnosis/mod.rs): digits for
+ * Copy of `diagnosis::digits_for` (crates/diagnosis/src/lib.rs): digits for
  * `magnitude ± uncertainty`, two significant digits of the uncertainty.
  */
 export function digitsFor(mag, unc) {
@@ -66,7 +66,7 @@ export function digitsFor(mag, unc) {
 }
 
 /**
- * Copy of `ParamReport::text` (src/diagnosis/mod.rs), but with the page's
+ * Copy of `ParamReport::text` (crates/diagnosis/src/lib.rs), but with the page's
  * thousands separators (`num`) and without its `trim_end`. Would be a
  * `text: String` field on the serialized `ParamReport` (no export needed), or
  * `param_text(param: &str) -> Result<String, JsError>`.
@@ -77,55 +77,8 @@ export function paramText(p) {
 }
 
 /**
- * Copy of `table::looks_like_table` (src/diagnosis/table.rs) on the first
- * 4 KB read as Latin-1: does the file start (after `#` comments) with the
- * component-table header? Would be: `looks_like_table(bytes: &[u8]) -> bool`
- * (or a `kind` answer from a `measured_kind(file: &str, bytes: &[u8]) -> String`).
- */
-export function looksLikeTable(bytes) {
-  const head = new TextDecoder('latin1').decode(bytes.subarray(0, 4096));
-  const first = head.split(/\r?\n/).map((l) => l.trim()).find((l) => l && !l.startsWith('#')) || '';
-  return /^route\s*,\s*quantity\s*,\s*measured/.test(first);
-}
-
-/**
- * Is this upload a GPX track? An approximate copy of `api::looks_like_gpx`
- * (src/api.rs, the route module's `route_format`: a `.gpx` name, or text
- * starting `<?xml` / `<gpx`; this looks for `<gpx` anywhere in the first
- * 512 bytes). Would be:
- * `route_format` exported from the on-demand module too, or the page calling
- * the route module's `route_format(file, text) == "gpx"`.
- */
-export function isTrack(x) {
-  return /\.gpx$/i.test(x.name) || new TextDecoder().decode(x.bytes.subarray(0, 512)).includes('<gpx');
-}
-
-/**
- * Display words for the model's effect names: repeats the mapping of
- * `EffectKind::describe` (src/diagnosis/effects.rs), in the page's own
- * (plainer) words, so the texts differ. Would be: a `words: String` on each
- * serialized effect / the verdict (e.g. `verdict_words`), from an
- * `EffectKind::words()` holding these texts.
- */
-export const EFFECT_WORDS = {
-  accessory_power: 'a constant extra accessory load (heating, A/C, other consumers)',
-  mass: 'extra mass (payload, passengers, equipment)',
-  aero_drag: 'aerodynamic drag different from the coast-down coefficients',
-  headwind: 'a constant headwind or tailwind',
-  rolling_resistance: 'rolling resistance different from the coast-down coefficients (tyres, road, cold)',
-  regen_fraction: 'a different share of braking recovered by the motor',
-  motor_efficiency: 'motor and inverter losses different from the model',
-  driveline_loss: 'driveline and transmission losses different from the model',
-  battery_resistance: 'a different battery internal resistance (cold or aged battery)',
-  cold_start: 'warm-up fuel of an engine started cold',
-  fuel_cutoff: 'deceleration fuel cut-off the model does not do',
-  engine_efficiency: 'an engine more or less efficient at load than the model',
-  engine_friction: 'engine friction different from the model',
-};
-
-/**
  * Charge balancing that ended without converging (`charge_balanced` false), in
- * words: copy of `unbalanced` in src/bin/ecoroute.rs (the CLI; it writes `->`
+ * words: copy of `unbalanced` in src/bin/ecoroute/simulate.rs (the CLI; it writes `->`
  * where the page writes `→`, and `{:.2}` without thousands separators). The route
  * starts and ends at different SOCs and the energy carries the difference (grid
  * energy if depleted, the SOC-corrected fuel if charged). Would be: an

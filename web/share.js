@@ -19,7 +19,7 @@
 //   CalibratedState}`, checked by the model), with or without its trip: the
 //   model uses it for the vehicle it was made for.
 // - `vw: 'd'`: the link opens on the diagnosis view.
-// - `m`: the model's form, 'default' or 'thesis' (src/model.rs). Every new
+// - `m`: the model's form, 'default' or 'thesis' (crates/model/src/model.rs). Every new
 //   link has it. A link without it was made before the model had two forms,
 //   when the page ran the thesis' sub-models: it opens in the thesis form,
 //   so that it shows what its sender saw.

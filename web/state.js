@@ -18,7 +18,7 @@ export const EVENT_PRESETS = ['camaro-bev', 'camaro-conv', 'camaro-phev'];
 
 /**
  * The comparison. Routes carry their nodes; `vehicle` is {preset, overrides} or {custom};
- * `model` the model's form, 'default' or 'thesis' (src/model.rs), set on the spec the model runs (`inForm`).
+ * `model` the model's form, 'default' or 'thesis' (crates/model/src/model.rs), set on the spec the model runs (`inForm`).
  */
 export const state = { routes: [], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default', view: 'compare' };
 

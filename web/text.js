@@ -68,7 +68,7 @@ export function economy(s, units) {
 
 // ---------------------------------------------------------------- names of the model's rows and modes
 
-/** The energy balance's rows (`balance[].row`, src/balance.rs), in the order the bars stack them. */
+/** The energy balance's rows (`balance[].row`, crates/model/src/balance.rs), in the order the bars stack them. */
 export const LOSS_NAMES = [
   ['road_load', 'Road load (at the wheels)'],
   ['grade', 'Climbing (at the wheels)'],

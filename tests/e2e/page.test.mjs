@@ -440,7 +440,7 @@ test('a panic inside the model becomes a message, and a fresh module instance wo
     return { trapped, msg, preset: JSON.parse(fresh.preset_info(p.file, p.text)).id, freshPanic: fresh.last_panic() ?? null };
   });
   assert.ok(r.trapped, 'the panic should trap');
-  assert.match(r.msg, /^internal error in the model: self-test panic \(on purpose\) \(at src\/wasm\.rs:\d+\)$/);
+  assert.match(r.msg, /^internal error in the model: self-test panic \(on purpose\) \(at crates\/wasm-route\/src\/lib\.rs:\d+\)$/);
   assert.equal(r.preset, 'camaro-bev');
   assert.equal(r.freshPanic, null);
   // The page itself still works after the trapped instance.
@@ -468,7 +468,7 @@ const TORQUE_CALIB = path.join(FIX, 'i3-hwfet-calibration-torque.csv');
 const RPM_TRIP = path.join(FIX, 'camry-town1-heater-2500w-engine-speed.csv');
 const RPM_CALIB = path.join(FIX, 'camry-udds-calibration-engine-speed.csv');
 // A PHEV's log with fuel and battery power: the camaro-phev's own US06 with a 2 kW load, logged at the
-// cycle's seconds (cargo run --release --example phev_own_trips, PRESETS=camaro-phev HZ=1 WRITE_DIR=…).
+// cycle's seconds (cargo run --release -p ecoroute-lab --example phev_own_trips, PRESETS=camaro-phev HZ=1 WRITE_DIR=…).
 const PHEV_TRIP = path.join(FIX, 'camaro-phev-us06-load-2000w.csv');
 // ecoroute synth i3-2014, Bypass 1 (steady 45 mph), rolling_resistance=1.3, seed 11, reduced to 1 Hz:
 // at one steady speed extra tyre drag and a headwind are the same constant force. (Seed 7 tied until

@@ -1,0 +1,192 @@
+//! What the powertrain computes at each node and carries between nodes:
+//! the power at every component (`Flows`), the state (`State`), the PHEV's
+//! mode, and the warnings a route raises. `sim` drives the nodes,
+//! `powertrain` fills these in.
+
+use serde::Serialize;
+
+/// Power at every component during one step, W (sign: in the direction of
+/// propulsion; regeneration is negative). `start_j` is an energy, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Flows {
+    pub road_load: f64,
+    pub grade: f64,
+    pub inertia: f64,
+    pub tractive: f64,
+    pub friction: f64,
+    pub dl_out: f64,
+    pub dl_loss: f64,
+    pub dl_in: f64,
+    pub trans_out: f64,
+    pub trans_loss: f64,
+    pub trans_in: f64,
+    pub engine_shaft: f64,
+    pub motor_mech: f64,
+    pub motor_loss: f64,
+    pub motor_elec: f64,
+    pub accessory: f64,
+    pub batt_term: f64,
+    pub batt_loss: f64,
+    pub batt_int: f64,
+    pub eng_idle: f64,
+    pub eng_decel: f64,
+    pub eng_out: f64,
+    pub eng_loss: f64,
+    pub fuel: f64,
+    pub start_j: f64,
+}
+
+/// State carried from step to step.
+#[derive(Debug, Clone)]
+pub struct State {
+    pub soc_initial_pct: f64,
+    pub soc_pct: f64,
+    /// Battery internal energy drawn since the start, J (Eq 3-50).
+    pub e_int_j: f64,
+    /// Gear index (0 = first).
+    pub gear: usize,
+    pub(crate) gear_known: bool,
+    /// Throttle % of the two previous nodes (3.3.6.2).
+    pub throttle_prev: [f64; 2],
+    pub mode: Mode,
+    pub mode_timer_s: f64,
+    pub engine_on: bool,
+    pub engine_rad_s: f64,
+    pub engine_torque_nm: f64,
+    pub motor_torque_nm: f64,
+    pub starts: u32,
+    pub shifts: u32,
+}
+
+impl State {
+    pub(crate) fn new(soc_initial_pct: f64) -> State {
+        State {
+            soc_initial_pct,
+            soc_pct: soc_initial_pct,
+            e_int_j: 0.0,
+            gear: 0,
+            gear_known: false,
+            throttle_prev: [0.0; 2],
+            mode: Mode::Cd,
+            // 5.3: "the PHEV always starts in CD mode and then holds for at
+            // least eight seconds due to the mode time delay" (t_delay).
+            mode_timer_s: 0.0,
+            engine_on: false,
+            engine_rad_s: 0.0,
+            engine_torque_nm: 0.0,
+            motor_torque_nm: 0.0,
+            starts: 0,
+            shifts: 0,
+        }
+    }
+    /// Mean throttle of the two previous nodes, used to pick the gear.
+    #[inline]
+    pub fn throttle_avg(&self) -> f64 {
+        0.5 * (self.throttle_prev[0] + self.throttle_prev[1])
+    }
+    #[inline]
+    pub fn push_throttle(&mut self, pct: f64) {
+        self.throttle_prev = [pct.clamp(0.0, 100.0), self.throttle_prev[0]];
+    }
+    #[inline]
+    pub fn set_gear(&mut self, g: usize) {
+        if self.gear_known && g != self.gear {
+            self.shifts += 1;
+        }
+        self.gear = g;
+        self.gear_known = true;
+    }
+}
+
+/// What a warning is about: a demand beyond a component's capability. The
+/// backward model still meets the route (the energy balance stays closed);
+/// the warning says where the real vehicle could not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    EngineTorque,
+    EngineSpeed,
+    MotorTorque,
+    MotorSpeed,
+    BatteryPower,
+    SocEmpty,
+    SocFull,
+}
+
+impl WarningKind {
+    /// In plain words, with the unit of the warning's `worst` value.
+    fn describe(self) -> &'static str {
+        match self {
+            WarningKind::EngineTorque => "the engine cannot give the torque the route asks for (N·m asked)",
+            WarningKind::EngineSpeed => "the engine would have to turn faster than it can (rpm)",
+            WarningKind::MotorTorque => "the motor cannot give the torque the route asks for at that speed (N·m asked)",
+            WarningKind::MotorSpeed => "the motor would have to turn faster than it can (rpm)",
+            WarningKind::BatteryPower => "the battery cannot deliver the power the route asks for (kW asked)",
+            WarningKind::SocEmpty => "the battery would run below empty: the route needs more than its charge (state of charge, %)",
+            WarningKind::SocFull => "the battery would charge beyond full (state of charge, %)",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    pub kind: WarningKind,
+    pub message: String,
+    /// Where it first happened.
+    pub first_distance_m: f64,
+    pub first_time_s: f64,
+    /// How many steps it affected.
+    pub steps: u32,
+    /// The most extreme value seen, in the unit of `message`.
+    pub worst: f64,
+}
+
+#[derive(Debug, Default, Clone)]
+pub struct Warnings {
+    pub(crate) list: Vec<Warning>,
+}
+
+impl Warnings {
+    #[cold]
+    /// Counts one step of `kind` ending at `distance_m`, `time_s`; keeps the
+    /// first place and the most extreme value.
+    pub fn note(&mut self, kind: WarningKind, distance_m: f64, time_s: f64, value: f64) {
+        let more_extreme = |a: f64, b: f64| if kind == WarningKind::SocEmpty { a < b } else { a > b };
+        if let Some(w) = self.list.iter_mut().find(|w| w.kind == kind) {
+            w.steps += 1;
+            if more_extreme(value, w.worst) {
+                w.worst = value;
+            }
+            return;
+        }
+        self.list.push(Warning {
+            kind,
+            message: kind.describe().to_string(),
+            first_distance_m: distance_m,
+            first_time_s: time_s,
+            steps: 1,
+            worst: value,
+        });
+    }
+}
+
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Charge depleting: motor only.
+    Cd = 0,
+    EngineLoading = 1,
+    EngineEfficiency = 2,
+}
+
+impl Mode {
+    pub const ALL: [Mode; 3] = [Mode::Cd, Mode::EngineLoading, Mode::EngineEfficiency];
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Cd => "cd",
+            Mode::EngineLoading => "engine_loading",
+            Mode::EngineEfficiency => "engine_efficiency",
+        }
+    }
+}
