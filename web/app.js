@@ -19,7 +19,7 @@ import { DiagnosisView } from './diagnose.js';
 import { specFor, renderVehicle, fillPresets, wireVehicle } from './vehicle-form.js';
 import { inForm } from './rust-copies.js';
 import { renderRoutes, fillBundled, wireRoutes, editor } from './routes-panel.js';
-import { evaluate, rerank, renderResults } from './results.js';
+import { evaluate, rerank, renderResults, renderAnswer } from './results.js';
 import { initLink, persist, persistSoon, copyLink, applyComparison, openFragment } from './link.js';
 import { enterEvent, exitEvent, inEvent, wireEvent } from './event-mode.js';
 
@@ -58,6 +58,7 @@ function setView(view, save = true) {
   state.view = view === 'diagnose' ? 'diagnose' : 'compare';
   $('#main').dataset.view = state.view;
   for (const b of document.querySelectorAll('.tabs [data-view]')) b.setAttribute('aria-pressed', String(b.dataset.view === state.view));
+  renderAnswer();
   if (save) persist();
 }
 

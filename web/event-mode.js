@@ -9,7 +9,7 @@ import { call } from './engine.js';
 import { decode } from './share.js';
 import { stackedBars } from './chart.js';
 import { specFor } from './vehicle-form.js';
-import { inForm, versus } from './rust-copies.js';
+import { inForm } from './rust-copies.js';
 import { buildRoute } from './routes-panel.js';
 import { breakdownBars, LOSS_COLORS } from './results.js';
 import { build } from './link.js';
@@ -83,8 +83,8 @@ function makeSlides(cases) {
       });
       let verdict = '';
       if (other) {
-        const { de, dt } = versus(res.results[best.index].summary, res.results[other.index].summary);
-        verdict = T.eventVerdict(best.route, other.route, de, dt);
+        const v = call('versus', res.ranking);
+        verdict = T.eventVerdict(best.route, other.route, v.energy_saved_pct, v.time_longer_s / 60);
       }
       return el('div', {}, el('h2', { text: c.vehicle.name }), el('div', { class: 'event-cards' }, cards), el('p', { class: 'event-verdict', text: verdict }));
     });

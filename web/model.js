@@ -97,6 +97,7 @@ export function wrap(m, presets) {
       return res;
     },
     rank: (summaries, weight, objective) => J(m.rank(S(summaries), weight, objective)),
+    versus: (ranking) => J(m.versus(S(ranking))),
     route_to_json: (route) => m.route_to_json(S(route)),
     route_to_csv: (route) => m.route_to_csv(S(route)),
     simplify_route: (route, k) => ({ name: route.name, nodes: unpackNodes(m.simplify_route(packNodes([route]).packed, k)) }),

@@ -64,11 +64,20 @@ const COLUMNS = [
 /** The columns before COLUMNS (Rank, Route). */
 const LEAD = 2;
 
+/** The answer at first sight, above the page: the best route against the runner-up, for this car. */
+export function renderAnswer() {
+  const p = $('#answer');
+  const v = derived.ranking && state.view !== 'diagnose' ? call('versus', derived.ranking) : null;
+  p.textContent = v ? T.answer(derived.spec?.name || derived.result?.vehicle || '', v) : '';
+  p.hidden = !v;
+}
+
 export function renderRanking() {
   const { result, ranking } = derived;
   const u = UNITS[state.units];
   const head = clear($('#ranking-head'));
   const body = clear($('#ranking'));
+  renderAnswer();
   if (!ranking) return;
   const obj = state.objective;
   const at = COLUMNS.findIndex((c) => c.objective === obj);

@@ -90,14 +90,3 @@ export function unbalanced(s) {
   const how = s.battery_internal_net_kj >= 0 ? 'the grid energy to recharge the difference' : 'the SOC correction';
   return `charge balancing did not converge: SOC ${num(s.soc_initial_pct, 2)} % → ${num(s.soc_final_pct, 2)} %; the energy includes ${how}`;
 }
-
-/**
- * The first two routes of a ranking compared, for event mode's verdict: `de`
- * the energy the best saves on the other, %, `dt` the time it takes longer,
- * min. A figure JS computes (no Rust original). Would be: a `versus` on
- * `EvaluateResponse` (`{energy_saved_pct, time_longer_s}` of ranks 1 and 2),
- * or `compare(best: &str, other: &str) -> Result<String, JsError>` on two summaries.
- */
-export function versus(sb, so) {
-  return { de: (1 - sb.energy_kj / so.energy_kj) * 100, dt: (sb.time_s - so.time_s) / 60 };
-}

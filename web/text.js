@@ -389,6 +389,8 @@ export const T = {
   eventTime: (s, u) => `${duration(s.time_s)} min · ${num(s.distance_m * u.dist.f, 1)} ${u.dist.name}`,
   eventGhg: (s) => `${num(s.ghg_g, 0)} g CO₂e`,
   /** The first two of a ranking compared: `de` energy saved in %, `dt` time difference in min. */
+  /** The answer above the page: the car, and its best route against the runner-up (`rank::Versus`). */
+  answer: (vehicle, v) => `For the ${vehicle}: ${T.eventVerdict(v.best, v.other, v.energy_saved_pct, v.time_longer_s / 60)}`,
   eventVerdict: (best, other, de, dt) => `${best} uses ${num(Math.abs(de), 0)} % ${de >= 0 ? 'less' : 'more'} energy than ${other} and ${Math.abs(dt) < 0.05 ? 'takes about the same time' : `takes ${num(Math.abs(dt), 1)} min ${dt >= 0 ? 'longer' : 'less'}`}.`,
   eventBreakdown: (name) => `Where the energy goes — ${name}`,
   eventBarsTitle: 'kWh over the route',

@@ -103,6 +103,15 @@ test('the page loads and ranks the default comparison', async () => {
   assert.equal(await page.locator('[data-testid=breakdown] svg rect').count() > 2, true);
   assert.ok(await page.locator('#plots svg').count() >= 3);
   await shot(page, '01-default');
+  // The answer at first sight: the car and its best route against the
+  // runner-up, in one sentence above the page's panels.
+  const answer = page.locator('[data-testid=answer]');
+  assert.match(await answer.textContent(), /^For the .+: (Town 1|Bypass 1) uses \d+ % (less|more) energy than (Town 1|Bypass 1) and takes /);
+  assert.ok((await answer.boundingBox()).y < 300, 'the answer is at the top of the page');
+  await page.click('[data-testid=tab-diagnose]');
+  assert.equal(await answer.isVisible(), false);
+  await page.click('[data-testid=tab-compare]');
+  assert.equal(await answer.isVisible(), true);
   await ctx.close();
 });
 
@@ -239,6 +248,7 @@ test('the time-versus-energy slider flips a short slow route and a long fast one
   assert.notEqual(fastest, leanest, 'the pair must really flip');
   assert.equal(atTime[0].route, 'Long fast');
   assert.equal(atEnergy[0].route, 'Short slow');
+  assert.match(await page.textContent('[data-testid=answer]'), /: Short slow uses \d+ % less energy than Long fast and takes [\d.]+ min longer\.$/);
   // the objective changes the ranking column live too
   await page.selectOption('[data-testid=objective-select]', 'ghg');
   assert.equal((await rows(page))[0].route, 'Short slow');

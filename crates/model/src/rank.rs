@@ -60,7 +60,7 @@ impl Objective {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Ranked {
     pub route: String,
     /// 1 = best.
@@ -108,4 +108,24 @@ pub fn rank_inputs(summaries: &[RankInput], weight: f64, objective: Objective) -
         r.rank = k + 1;
     }
     Ok(out)
+}
+
+/// The answer a ranking gives at first sight: the best route against the
+/// runner-up, by the energy it saves and the time it costs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Versus {
+    pub best: String,
+    pub other: String,
+    /// (1 − best's energy / other's) × 100: what the best saves, % (negative:
+    /// it uses more, when time weighs more).
+    pub energy_saved_pct: f64,
+    /// best's time − other's, s (negative: it is faster).
+    pub time_longer_s: f64,
+}
+
+/// Ranks 1 and 2 of a ranking (best first), compared; None for fewer than
+/// two routes.
+pub fn versus(ranking: &[Ranked]) -> Option<Versus> {
+    let (b, o) = (ranking.first()?, ranking.get(1)?);
+    Some(Versus { best: b.route.clone(), other: o.route.clone(), energy_saved_pct: (1.0 - b.energy_kj / o.energy_kj) * 100.0, time_longer_s: b.time_s - o.time_s })
 }

@@ -148,6 +148,14 @@ pub fn evaluate(request: &str, counts: &[u32], nodes: &[f64]) -> Result<Evaluati
     Ok(Evaluation { json, series })
 }
 
+/// The best route of a ranking (`rank`'s or `evaluate`'s, best first)
+/// against the runner-up (`rank::Versus` JSON), or `null` for one route.
+#[wasm_bindgen]
+pub fn versus(ranking: &str) -> Result<String, JsError> {
+    let r: Vec<ecoroute_model::rank::Ranked> = from_json("ranking", ranking)?;
+    to_json(&ecoroute_model::rank::versus(&r))
+}
+
 /// Re-ranks summaries for a new weighting, without re-simulating.
 #[wasm_bindgen]
 pub fn rank(summaries: &str, weight: f64, objective: &str) -> Result<String, JsError> {
