@@ -611,14 +611,14 @@ pub fn diagnose(req: &DiagnoseRequest, measured: &[u8], calibrate: Option<&[u8]>
         if let Some(Err(e)) = &other {
             others.compact_errors.push(("validate".into(), e.to_string()));
         }
-        let Diagnosed::Table(diagnosis) = diagnose_measured(&cal, Measured::Table { file: &req.measured_file, text: &text }, &mut |n| given_route(&req.routes, n), None, false)? else { unreachable!("a table is diagnosed as a table") };
+        let diagnosis = Box::new(diagnose_table(&cal, &req.measured_file, &text, &mut |n| given_route(&req.routes, n))?);
         return Ok(DiagnoseResponse::Table { diagnosis, others });
     }
     let trip = m::parse_bytes(&req.measured_file, measured)?;
     let other = other.transpose()?;
     let mut others = OtherCompacts::new(&v, cal_trip.as_ref(), other.as_ref());
     others.calibrated = cal.state.clone();
-    let Diagnosed::Trip(diagnosis) = diagnose_measured(&cal, Measured::Trip(&trip), &mut |n| given_route(&req.routes, n), other.as_ref(), req.validate_way_back)? else { unreachable!("a trip is diagnosed as a trip") };
+    let diagnosis = Box::new(diagnose_trip(&cal, &trip, other.as_ref(), req.validate_way_back)?);
     let compact = CompactTrip::from_trip(&trip, &v)?;
     Ok(DiagnoseResponse::Trip { diagnosis, compact, others })
 }
@@ -650,37 +650,22 @@ pub fn calibration(v: &Vehicle, trip: Option<&crate::io::measured::MeasuredTrip>
     Ok(Calibrated { adjusted: diagnosis::Adjusted::new(v), report: None, state: None })
 }
 
-/// What was measured: a trip log, or a component measurement
-/// (`route,quantity,measured`) as text.
-pub enum Measured<'a> {
-    Trip(&'a crate::io::measured::MeasuredTrip),
-    Table { file: &'a str, text: &'a str },
+/// Diagnoses a component measurement (`route,quantity,measured`, as text)
+/// against a calibration; the table names its routes, which `route` finds
+/// (the page's bundled cycles, the command's files next to the table).
+pub fn diagnose_table(cal: &Calibrated, file: &str, text: &str, route: &mut dyn FnMut(&str) -> Result<Route>) -> Result<crate::diagnosis::table::TableDiagnosis> {
+    use crate::diagnosis::table;
+    let (routes, rows) = table::parse_table(file, text, route)?;
+    let data = table::TableData::new(file, &cal.adjusted.vehicle, routes, rows)?;
+    Ok(table::diagnose_table(file, &cal.adjusted, &data))
 }
 
-/// A diagnosis of either kind.
-pub enum Diagnosed {
-    Trip(Box<crate::diagnosis::Diagnosis>),
-    Table(Box<crate::diagnosis::table::TableDiagnosis>),
-}
-
-/// Diagnoses what was measured against a calibration. A table names its
-/// routes, which `route` finds (the page's bundled cycles, the command's
-/// files next to the table); a trip may have its validation trip, and with
-/// `way_back` the two are fitted together as one road out and back.
-pub fn diagnose_measured(cal: &Calibrated, measured: Measured, route: &mut dyn FnMut(&str) -> Result<Route>, validate: Option<&crate::io::measured::MeasuredTrip>, way_back: bool) -> Result<Diagnosed> {
-    use crate::diagnosis::{self, table};
-    match measured {
-        Measured::Table { file, text } => {
-            let (routes, rows) = table::parse_table(file, text, route)?;
-            let data = table::TableData::new(file, &cal.adjusted.vehicle, routes, rows)?;
-            Ok(Diagnosed::Table(Box::new(table::diagnose_table(file, &cal.adjusted, &data))))
-        }
-        Measured::Trip(trip) => {
-            let mut d = diagnosis::diagnose_with(&cal.adjusted, trip, validate, way_back)?;
-            d.calibration = cal.report.clone();
-            Ok(Diagnosed::Trip(Box::new(d)))
-        }
-    }
+/// Diagnoses a trip against a calibration, with its validation trip if any;
+/// with `way_back` the two are also fitted together as one road out and back.
+pub fn diagnose_trip(cal: &Calibrated, trip: &crate::io::measured::MeasuredTrip, validate: Option<&crate::io::measured::MeasuredTrip>, way_back: bool) -> Result<crate::diagnosis::Diagnosis> {
+    let mut d = crate::diagnosis::diagnose_with(&cal.adjusted, trip, validate, way_back)?;
+    d.calibration = cal.report.clone();
+    Ok(d)
 }
 
 /// The trips of a diagnosis request as a link carries them, without

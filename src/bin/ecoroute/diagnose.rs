@@ -119,7 +119,7 @@ pub(crate) fn print_table(a: &DiagnoseArgs, v: &Vehicle, d: &table::TableDiagnos
 
 // The command's diagnosis: reading and pairing the files is the command's;
 // the calibration rule and the diagnosis are the library's
-// (`api::calibration`, `api::diagnose_measured`), the same as the page's.
+// (`api::calibration`, `api::diagnose_table`, `api::diagnose_trip`), the same as the page's.
 
 /// What `diagnose` found.
 pub(crate) enum Diagnosed {
@@ -184,7 +184,6 @@ pub(crate) fn diagnose_files(v: &Vehicle, a: &DiagnoseArgs) -> Result<Diagnosed,
     };
     let bytes = read_file(path)?;
     let text = measured::text_from_bytes(&bytes).0;
-    use ecoroute::api::{diagnose_measured, Measured};
     if a.track.is_none() && table::looks_like_table(&text) {
         // The table's routes are files next to it; the --validate trip is not read.
         let dir = std::path::Path::new(path).parent().map(|d| d.to_path_buf()).unwrap_or_default();
@@ -194,18 +193,11 @@ pub(crate) fn diagnose_files(v: &Vehicle, a: &DiagnoseArgs) -> Result<Diagnosed,
             let t = std::fs::read_to_string(&p).map_err(|e| Error::input(&p, format!("cannot read file: {e}")))?;
             Ok(ecoroute::api::parse_route_file(&p, &t)?.route)
         };
-        return Ok(match diagnose_measured(&cal, Measured::Table { file: path, text: &text }, &mut resolve, None, false)? {
-            ecoroute::api::Diagnosed::Table(d) => Diagnosed::Table(d),
-            ecoroute::api::Diagnosed::Trip(d) => Diagnosed::Trip(d),
-        });
+        return Ok(Diagnosed::Table(Box::new(ecoroute::api::diagnose_table(&cal, path, &text, &mut resolve)?)));
     }
     let trip = measured_from(path, &bytes, a.track.as_deref())?;
     let other = a.validate.as_deref().map(|p| read_measured(p, a.validate_track.as_deref())).transpose()?;
-    let mut no_routes = |name: &str| -> ecoroute::Result<Route> { Err(Error::input(name, "a trip names no routes")) };
-    Ok(match diagnose_measured(&cal, Measured::Trip(&trip), &mut no_routes, other.as_ref(), a.way_back)? {
-        ecoroute::api::Diagnosed::Trip(d) => Diagnosed::Trip(d),
-        ecoroute::api::Diagnosed::Table(d) => Diagnosed::Table(d),
-    })
+    Ok(Diagnosed::Trip(Box::new(ecoroute::api::diagnose_trip(&cal, &trip, other.as_ref(), a.way_back)?)))
 }
 
 
