@@ -533,3 +533,71 @@ fn each_subcommand_has_its_own_help() {
     assert_eq!(code, 0);
     assert!(out.starts_with("ecoroute: route energy") && COMMANDS.iter().all(|c| out.contains(&format!("  ecoroute {c} "))), "{out}");
 }
+
+/// Runs the command with stdout piped, reads the first line and closes the
+/// pipe (as `| head -1` does); returns that line, the exit code and stderr.
+fn first_line_then_close(args: &[&str]) -> (String, i32, String) {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ecoroute")).args(args).current_dir(root()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut first = String::new();
+    // The reader is dropped at the end of this statement: what follows goes to a closed pipe.
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    let out = child.wait_with_output().unwrap();
+    (first, out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
+}
+
+/// `ecoroute synth ... | head -1`: a trip of about a megabyte into a pipe
+/// closed after its first line ends quietly with success, as the other
+/// subcommands' output does (`say!`), never with a panic.
+#[test]
+fn synth_into_a_closed_pipe_ends_quietly() {
+    let (first, code, err) = first_line_then_close(&["synth", "--vehicle", "i3-2014", "--route", "routes/cycles/udds.csv"]);
+    assert!(first.starts_with("# name: "), "{first}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(code, 0, "{err}");
+}
+
+/// The same for `pair`, on the pair fixture's log at 10 Hz (each second's
+/// row ten times, a tenth of a second apart): a paired trip of about a
+/// megabyte, more than a pipe holds (the 1 Hz fixture's fits in one).
+#[test]
+fn pair_into_a_closed_pipe_ends_quietly() {
+    let log = std::fs::read_to_string(root().join("tests/fixtures/pair/i3-udds-heater-log.csv")).unwrap();
+    let mut fast = String::new();
+    for line in log.lines() {
+        match line.split_once("Z,") {
+            Some((t, rest)) => (0..10).for_each(|k| fast += &format!("{t}.{k}Z,{rest}\n")),
+            None => fast += &format!("{line}\n"),
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("ecoroute-cli-pipe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("log-10hz.csv");
+    std::fs::write(&path, fast).unwrap();
+    let (first, code, err) = first_line_then_close(&["pair", "--measured", path.to_str().unwrap(), "--track", "tests/fixtures/pair/i3-udds-heater-track.gpx"]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(first.starts_with("# name: "), "{first}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(code, 0, "{err}");
+}
+
+/// synth's `--noise` is a level of 0 (perfect sensors) or more: a negative
+/// one, or one that is not a finite number, is a usage error naming the flag.
+#[test]
+fn synth_refuses_a_noise_level_below_zero() {
+    let synth = |noise: &str| ecoroute(&["synth", "--vehicle", "i3-2014", "--route", "routes/cycles/udds.csv", "--noise", noise]);
+    for bad in ["-1", "-0.5"] {
+        let (code, out, err) = synth(bad);
+        assert_eq!(code, 2, "{err}");
+        assert!(out.is_empty() && err.starts_with(&format!("ecoroute: --noise: expected a level of 0 (perfect sensors) or more, got {bad}\n")), "{err}");
+    }
+    for bad in ["x", "inf", "NaN"] {
+        let (code, _, err) = synth(bad);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.starts_with(&format!("ecoroute: --noise: expected a number, got `{bad}`\n")), "{err}");
+    }
+    let (code, out, err) = synth("0");
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("# name: "), "{out}");
+}

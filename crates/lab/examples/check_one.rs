@@ -3,7 +3,7 @@
 use ecoroute_lab::check;
 use std::collections::BTreeMap;
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let id = args.get(1).map(String::as_str).unwrap_or("camry-2018");
     let offset: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_000);
@@ -11,7 +11,7 @@ fn main() {
     // `ENGINE_SPEED=1`: the conventional car's logs also have the engine speed.
     // `WAY_BACK=1`: each trip with its way back, the two fitted together.
     let logs = check::Logs { motor_torque: false, engine_speed: std::env::var("ENGINE_SPEED").is_ok(), way_back: std::env::var("WAY_BACK").is_ok(), model: None };
-    let r = check::run_with(&[id], noise, false, offset, logs).expect("check runs");
+    let r = check::run_with(&[id], noise, false, offset, logs)?;
     let mut per: BTreeMap<String, (usize, usize)> = BTreeMap::new();
     for c in &r.cases {
         let e = per.entry(c.injected.to_string()).or_default();
@@ -36,4 +36,5 @@ fn main() {
     }
     let (ok, n): (usize, usize) = per.iter().filter(|(k, _)| *k != "none").fold((0, 0), |a, (_, v)| (a.0 + v.0, a.1 + v.1));
     println!("{id} offset {offset}: identified {ok}/{n}, none {}/{}, median mag err {:.1} %, ratio {:.3}", per.get("none").map_or(0, |v| v.0), per.get("none").map_or(0, |v| v.1), r.median_magnitude_error_pct, r.median_gap_ratio);
+    Ok(())
 }

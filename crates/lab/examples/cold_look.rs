@@ -4,15 +4,15 @@
 use ecoroute_lab::check;
 use ecoroute_synth::{self as synth, Injection, SynthCar};
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let route_i: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(0);
     let amb: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(-7.0);
-    let spec = ecoroute_model::presets::preset("camry-2018").unwrap();
-    let car = SynthCar::from_spec(&spec).unwrap();
+    let spec = ecoroute_model::presets::preset("camry-2018")?;
+    let car = SynthCar::from_spec(&spec)?;
     let target = &check::targets(false)[route_i];
-    let cold = synth::simulate_truth(&car, target, Injection::ColdStart { ambient_c: amb }, 7).unwrap();
-    let warm = synth::simulate_truth(&SynthCar { ambient_c: Some(amb), ..car.clone() }, target, Injection::None, 7).unwrap();
+    let cold = synth::simulate_truth(&car, target, Injection::ColdStart { ambient_c: amb }, 7)?;
+    let warm = synth::simulate_truth(&SynthCar { ambient_c: Some(amb), ..car.clone() }, target, Injection::None, 7)?;
     let bin = 60.0;
     let nb = (cold.samples.last().unwrap().t_s / bin) as usize + 1;
     let mut ex = vec![0.0; nb];
@@ -37,4 +37,5 @@ fn main() {
         cum += ex[b];
         println!("{:5.0} s  extra {:6.2} cm³ ({:5.1} % cum {:5.1} %)  exp-shape {:5.1} %  warm fuel {:6.1}  rpm {:5.0}  coolant {:5.1}", b as f64 * bin, ex[b], 100.0 * ex[b] / tot, 100.0 * cum / tot, 100.0 * fuel_exp[b] / fe, fw[b], rpm[b] / cnt[b], tc[b] / cnt[b]);
     }
+    Ok(())
 }

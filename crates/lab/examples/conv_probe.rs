@@ -11,9 +11,10 @@ use ecoroute_model::units::KG_PER_LB;
 use ecoroute_model::vehicle::Vehicle;
 use ecoroute_model::{presets, Route};
 
-fn route(name: &str) -> Route {
+fn route(name: &str) -> Result<Route, Box<dyn std::error::Error>> {
     let p = format!("{}/routes/cycles/{name}.csv", concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
-    route_csv::parse(&p, &std::fs::read_to_string(&p).unwrap()).unwrap()
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{p}: {e}"))?;
+    Ok(route_csv::parse(&p, &text)?)
 }
 
 // (preset, cycle, ANL FC L/100km, net vehicle eff %, mean moving rpm, [accel, cruise, decel, idle] %)
@@ -29,14 +30,14 @@ const ANL: &[(&str, &str, f64, f64, f64, [f64; 4])] = &[
     ("chrysler300-2012", "hwfet", 6.42, 27.0, 1122.0, [31.8, 59.8, 6.1, 2.3]),
 ];
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut extra: Vec<(String, f64)> = Vec::new();
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--param" {
-            let (k, v) = args[i + 1].split_once('=').unwrap();
-            extra.push((k.to_string(), v.parse().unwrap()));
+            let (k, v) = args[i + 1].split_once('=').ok_or_else(|| format!("--param {}: expected NAME=VALUE", args[i + 1]))?;
+            extra.push((k.to_string(), v.parse().map_err(|e| format!("--param {k}: `{v}`: {e}"))?));
             i += 2;
         } else {
             i += 1;
@@ -45,7 +46,7 @@ fn main() {
     let kwh_per_l = ecoroute_model::fuel::Fuel::Gasoline.properties().energy_kwh_per_gal / 3.785411784;
     println!("preset cycle | fuel kWh ANL / model (ratio) | E_tr+/fuel ANL / model | rpm ANL / model | per drive case kWh ANL / model: accel, cruise, decel, idle | idle s, model idle kW fuel, ANL idle kW fuel");
     for (p, c, fc, eff, rpm, share) in ANL {
-        let mut s = presets::preset(p).unwrap();
+        let mut s = presets::preset(p)?;
         s.glider.mass_kg = s.glider.etw_lb * KG_PER_LB;
         s.model = Some(ModelSpec { form: Some(Form::Default), ..Default::default() });
         for (k, x) in &extra {
@@ -54,12 +55,12 @@ fn main() {
                 "idle_power_kw" => e.idle_power_kw = Some(*x),
                 "fmep0_kpa" => e.fmep0_kpa = Some(*x),
                 "eta_thermo" => e.eta_thermo = Some(*x),
-                _ => panic!("{k}"),
+                _ => return Err(format!("--param {k}: unknown (idle_power_kw, fmep0_kpa or eta_thermo)").into()),
             }
         }
-        let v = Vehicle::from_spec(&s).unwrap();
-        let r = route(c);
-        let res = simulate(&v, &r, &SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true }).unwrap();
+        let v = Vehicle::from_spec(&s)?;
+        let r = route(c)?;
+        let res = simulate(&v, &r, &SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true })?;
         let sm = &res.summary;
         let fuel = sm.fuel_kj / 3600.0;
         let anl = fc / 100.0 * sm.distance_m / 1000.0 * kwh_per_l;
@@ -72,4 +73,5 @@ fn main() {
         let gap = anl - fuel;
         println!("    gap {gap:.3} kWh: accel {:.0} %, cruise {:.0} %, decel {:.0} %, idle {:.0} % of it", 100.0 * (a[0] - m[0]) / gap, 100.0 * (a[1] - m[1]) / gap, 100.0 * (a[2] - m[2]) / gap, 100.0 * (a[3] - m[3]) / gap);
     }
+    Ok(())
 }

@@ -15,7 +15,7 @@ use ecoroute_io::measured;
 use ecoroute_synth::{self as synth, Injection, Noise, SynthCar};
 use ecoroute_model::vehicle::Vehicle;
 
-fn fix_elev(csv: &str, truth: &synth::Truth) -> String {
+fn fix_elev(csv: &str, truth: &synth::Truth) -> Result<String, Box<dyn std::error::Error>> {
     let mode = std::env::var("ELEV_MODE").unwrap_or_default();
     // Each log its own drift: seeded from its own text (FNV-1a).
     let mut state: u64 = csv.bytes().fold(0xcbf29ce484222325, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3));
@@ -28,7 +28,7 @@ fn fix_elev(csv: &str, truth: &synth::Truth) -> String {
     for (i, line) in csv.lines().enumerate() {
         if i == 0 { out.push_str(line); out.push('\n'); continue; }
         let mut f: Vec<String> = line.split(',').map(|s| s.to_string()).collect();
-        let t: f64 = f[0].parse().unwrap();
+        let t: f64 = f[0].parse().map_err(|e| format!("line {}: time `{}`: {e}", i + 1, f[0]))?;
         let k = ((t * 10.0).round() as usize).min(truth.samples.len() - 1);
         let z = truth.samples[k].z_m;
         let phi = (-(t - t_prev).max(0.0) / tau).exp();
@@ -39,31 +39,32 @@ fn fix_elev(csv: &str, truth: &synth::Truth) -> String {
         out.push_str(&f.join(","));
         out.push('\n');
     }
-    out
+    Ok(out)
 }
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let id = std::env::args().nth(1).unwrap_or("i3-2014".into());
     let fix = std::env::args().nth(2).is_some_and(|a| a == "true");
-    let spec = ecoroute_model::presets::preset(&id).unwrap();
-    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&spec)).unwrap();
-    let car = SynthCar::from_spec(&spec).unwrap();
+    let spec = ecoroute_model::presets::preset(&id)?;
+    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&spec))?;
+    let car = SynthCar::from_spec(&spec)?;
     let noise = Noise { level: 1.0 };
     let bev = v.engine.is_none();
     let ct = check::calibration_target();
     let mut cal = synth::generate(&car, &ct, Injection::None, noise, 51000);
-    if fix { cal.csv = fix_elev(&cal.csv, &synth::simulate_truth(&car, &ct, Injection::None, 51000).unwrap()); }
-    let (adj, _) = calibrate(&v, &measured::parse("cal", &cal.csv).unwrap()).unwrap();
+    if fix { cal.csv = fix_elev(&cal.csv, &synth::simulate_truth(&car, &ct, Injection::None, 51000)?)?; }
+    let (adj, _) = calibrate(&v, &measured::parse("cal", &cal.csv)?)?;
     let (mut ok, mut n) = (0, 0);
     let mut seed = 50001;
     for target in check::targets(false) {
         for inj in check::injections(bev, false) {
             seed += 1;
             let mut st = synth::generate(&car, &target, inj, noise, seed);
-            if fix { st.csv = fix_elev(&st.csv, &synth::simulate_truth(&car, &target, inj, seed).unwrap()); }
-            let d = diagnose(&adj, &measured::parse("t", &st.csv).unwrap(), None).unwrap();
+            if fix { st.csv = fix_elev(&st.csv, &synth::simulate_truth(&car, &target, inj, seed)?)?; }
+            let d = diagnose(&adj, &measured::parse("t", &st.csv)?, None)?;
             if inj != Injection::None { n += 1; if d.verdict == inj.name() { ok += 1; } }
         }
     }
     println!("{id} fix_elev={fix}: {ok}/{n}");
+    Ok(())
 }

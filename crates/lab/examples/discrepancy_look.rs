@@ -9,22 +9,25 @@ use ecoroute_diagnosis::{self as diagnosis, trip};
 use ecoroute_io::measured;
 use ecoroute_model::vehicle::Vehicle;
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
     if a.len() < 4 {
         eprintln!("usage: discrepancy_look PRESET CALIBRATION.csv TRIP.csv");
         std::process::exit(2);
     }
-    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&ecoroute_model::presets::preset(&a[1]).expect("a preset id"))).expect("the preset builds");
-    let read = |p: &str| measured::parse(p, &std::fs::read_to_string(p).expect("the file reads")).expect("the log parses");
-    let (adj, _) = diagnosis::calibrate(&v, &read(&a[2])).expect("the calibration runs");
+    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&ecoroute_model::presets::preset(&a[1])?))?;
+    let read = |p: &str| -> Result<_, Box<dyn std::error::Error>> {
+        let text = std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?;
+        Ok(measured::parse(p, &text)?)
+    };
+    let (adj, _) = diagnosis::calibrate(&v, &read(&a[2])?)?;
     let Some(d) = adj.discrepancy.clone() else {
         println!("the calibration kept no discrepancy term");
-        return;
+        return Ok(());
     };
     println!("beta {:?}", d.beta.iter().map(|b| (b * 1000.0).round() / 1000.0).collect::<Vec<_>>());
     println!("speed up to {:.1} m/s, positive flat-road power up to {:.0} W", d.speed_max_mps, d.pos_max_w);
-    let data = trip::TripData::new(&read(&a[3]), &adj.vehicle).expect("the trip prepares");
+    let data = trip::TripData::new(&read(&a[3])?, &adj.vehicle)?;
     let (trace, _) = data.step_energies(&adj.vehicle, &[]);
     let feats = trip::trace_features_within(&adj.vehicle, &trace, data.channel, d.speed_max_mps, d.pos_max_w);
     let names = ["idle", "brake", "propel"];
@@ -52,4 +55,5 @@ fn main() {
         let sum: f64 = terms[r].iter().sum();
         println!("{:<6} model {:>8.0} kJ, term {:>+8.0} kJ: {:?}", names[r], model[r], sum, terms[r].iter().map(|x| x.round()).collect::<Vec<_>>());
     }
+    Ok(())
 }

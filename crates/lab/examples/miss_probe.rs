@@ -12,12 +12,13 @@ use ecoroute_model::units::KG_PER_LB;
 use ecoroute_model::vehicle::{PowertrainKind, Vehicle};
 use ecoroute_model::{presets, Route};
 
-fn route(name: &str) -> Route {
+fn route(name: &str) -> Result<Route, Box<dyn std::error::Error>> {
     let p = format!("{}/routes/cycles/{name}.csv", concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
-    route_csv::parse(&p, &std::fs::read_to_string(&p).unwrap()).unwrap()
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{p}: {e}"))?;
+    Ok(route_csv::parse(&p, &text)?)
 }
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut form = ModelSpec { form: Some(Form::Default), ..Default::default() };
     let mut presets_sel: Vec<String> = Vec::new();
@@ -25,12 +26,12 @@ fn main() {
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--set" {
-            let (k, v) = args[i + 1].split_once('=').unwrap();
-            *form.sub_mut(k).unwrap() = Form::parse(v);
+            let (k, v) = args[i + 1].split_once('=').ok_or_else(|| format!("--set {}: expected SUB=FORM", args[i + 1]))?;
+            *form.sub_mut(k).ok_or_else(|| format!("--set {k}: not a sub-model"))? = Form::parse(v);
             i += 2;
         } else if args[i] == "--param" {
-            let (k, v) = args[i + 1].split_once('=').unwrap();
-            extra.push((k.to_string(), v.parse().unwrap()));
+            let (k, v) = args[i + 1].split_once('=').ok_or_else(|| format!("--param {}: expected NAME=VALUE", args[i + 1]))?;
+            extra.push((k.to_string(), v.parse().map_err(|e| format!("--param {k}: `{v}`: {e}"))?));
             i += 2;
         } else {
             presets_sel.push(args[i].clone());
@@ -40,7 +41,7 @@ fn main() {
     let all = ["leaf-2013", "i3-2014", "fusion-2012", "chrysler300-2012", "sonata-2013", "camry-2018", "insight-2010"];
     let sel: Vec<&str> = if presets_sel.is_empty() { all.to_vec() } else { presets_sel.iter().map(String::as_str).collect() };
     for p in sel {
-        let mut s = presets::preset(p).unwrap();
+        let mut s = presets::preset(p)?;
         s.glider.mass_kg = s.glider.etw_lb * KG_PER_LB;
         s.model = Some(form.clone());
         for (k, x) in &extra {
@@ -67,15 +68,15 @@ fn main() {
                     match k.as_str() { "kw_factor" => c.kw *= x, "c_factor" => c.c_w *= x, _ => c.kc *= x }
                     m.coefficients = Some(c);
                 }
-                _ => panic!("param {k}"),
+                _ => return Err(format!("--param {k}: unknown").into()),
             }
         }
-        let v = Vehicle::from_spec(&s).unwrap();
+        let v = Vehicle::from_spec(&s)?;
         let cycles: &[&str] = if v.kind == PowertrainKind::Bev { &["udds", "hwfet"] } else { &["ftp-transient", "ftp-stabilized", "hwfet"] };
         for c in cycles {
-            let r = route(c);
+            let r = route(c)?;
             let cb = v.kind == PowertrainKind::Phev;
-            let res = simulate(&v, &r, &SimOptions { soc_initial_pct: None, charge_balance: cb, record_trace: true }).unwrap();
+            let res = simulate(&v, &r, &SimOptions { soc_initial_pct: None, charge_balance: cb, record_trace: true })?;
             let net = |name: &str| res.balance.iter().find(|b| b.row == name).map_or(0.0, |b| b.net_kj) / 3600.0;
             let (mut roll, mut aero) = (0.0, 0.0);
             let (mut m_t, mut m_w, mut m_c) = (0.0, 0.0, 0.0);
@@ -137,4 +138,5 @@ fn main() {
             }
         }
     }
+    Ok(())
 }

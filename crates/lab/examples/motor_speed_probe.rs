@@ -8,23 +8,23 @@ use ecoroute_model::model::{Form, ModelSpec};
 use ecoroute_model::presets;
 use ecoroute_model::vehicle::Vehicle;
 
-fn hvac(bytes: &[u8]) -> Vec<f64> {
+fn hvac(file: &str, bytes: &[u8]) -> Result<Vec<f64>, String> {
     let (text, _) = measured::text_from_bytes(bytes);
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(';').collect();
+    let header: Vec<&str> = lines.next().ok_or_else(|| format!("{file}: no header"))?.split(';').collect();
     let col = |p: &str| header.iter().position(|h| h.starts_with(p));
     let (ih, ia) = (col("Heating Power CAN"), col("AirCon Power"));
-    lines.filter(|l| !l.trim().is_empty()).map(|l| {
+    Ok(lines.filter(|l| !l.trim().is_empty()).map(|l| {
         let c: Vec<&str> = l.split(';').collect();
         let kw = |i: Option<usize>| i.and_then(|i| c.get(i)).and_then(|x| x.trim().parse::<f64>().ok()).unwrap_or(0.0);
         1000.0 * (kw(ih) + kw(ia))
-    }).collect()
+    }).collect())
 }
 
-fn main() {
-    let mut spec = presets::preset("i3-2014").unwrap();
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut spec = presets::preset("i3-2014")?;
     spec.model = Some(ModelSpec { form: Some(Form::Default), ..Default::default() });
-    let v = Vehicle::from_spec(&spec).unwrap();
+    let v = Vehicle::from_spec(&spec)?;
     let m = v.motor.as_ref().unwrap();
     let k = v.driveline.final_drive / v.driveline.wheel_radius_m;
     let edges = [0.0, 20.0, 40.0, 60.0, 80.0, 90.0, 100.0, 110.0, 200.0];
@@ -34,10 +34,10 @@ fn main() {
     let mut fit = vec![[0.0f64; 5]; edges.len() - 1];
     for name in ["TripA15", "TripA16", "TripA22", "TripA26"] {
         let f = format!("{dir}/{name}.csv");
-        let bytes = std::fs::read(&f).unwrap();
-        let t = measured::parse_bytes(&f, &bytes).unwrap();
-        let h = hvac(&bytes);
-        let (tq, p) = (t.motor_torque_nm.as_ref().unwrap(), t.battery_power_w.as_ref().unwrap());
+        let bytes = std::fs::read(&f).map_err(|e| format!("{f}: {e}"))?;
+        let t = measured::parse_bytes(&f, &bytes)?;
+        let h = hvac(&f, &bytes)?;
+        let (tq, p) = (t.motor_torque_nm.as_ref().ok_or_else(|| format!("{f}: no motor torque column"))?, t.battery_power_w.as_ref().ok_or_else(|| format!("{f}: no battery power"))?);
         let mut acc = vec![[0.0f64; 5]; edges.len() - 1];
         // 1 s means
         let mut i = 0;
@@ -66,7 +66,7 @@ fn main() {
         }
         // regen and drive, logged vs model, on the same drive (diagnosis::trip's route)
         {
-            let data = ecoroute_diagnosis::trip::TripData::new(&t, &v).unwrap();
+            let data = ecoroute_diagnosis::trip::TripData::new(&t, &v)?;
             let (trace, _) = data.step_energies(&v, &[]);
             let (mut mneg, mut mpos, mut mbatt_neg, mut mfric, mut mtrneg) = (0.0, 0.0, 0.0, 0.0, 0.0);
             for st in &trace {
@@ -95,15 +95,16 @@ fn main() {
     {
         use ecoroute_model::sim::{simulate, SimOptions};
         for pid in ["i3-2014", "leaf-2013"] {
-        let mut es = presets::preset(pid).unwrap();
+        let mut es = presets::preset(pid)?;
         es.model = spec.model.clone();
         es.glider.mass_kg = es.glider.etw_lb * ecoroute_model::units::KG_PER_LB;
-        let ev = Vehicle::from_spec(&es).unwrap();
+        let ev = Vehicle::from_spec(&es)?;
         for c in ["udds", "hwfet"] {
             print!("{pid} ");
             let pth = format!("{}/routes/cycles/{c}.csv", concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
-            let r = ecoroute_io::route_csv::parse(&pth, &std::fs::read_to_string(&pth).unwrap()).unwrap();
-            let res = simulate(&ev, &r, &SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true }).unwrap();
+            let text = std::fs::read_to_string(&pth).map_err(|e| format!("{pth}: {e}"))?;
+            let r = ecoroute_io::route_csv::parse(&pth, &text)?;
+            let res = simulate(&ev, &r, &SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: true })?;
             let mut bins = vec![[0.0f64; 2]; edges.len() - 1];
             for st in &res.trace {
                 let kmh = 1.8 * (st.speed_start_mps + st.speed_end_mps);
@@ -131,6 +132,7 @@ fn main() {
             println!("  {:>3}-{:<3} {:6.0} s | {:7.4} | {:7.4} ({:7.4}) | {:5.3} | {:7.4} | mean W meas {:5.0} model {:5.0}", edges[b], edges[b + 1], a[0], a[1], a[2], a[3], a[1] / a[2], a[4], a[1] * 3.6e6 / a[0], a[2] * 3.6e6 / a[0]);
         }
     }
+    Ok(())
 }
 
 // appended: the EPA cycles' model motor loss by the same speed bins, and

@@ -11,14 +11,15 @@ use ecoroute_model::sim::{simulate, SimOptions};
 use ecoroute_model::vehicle::Vehicle;
 
 /// The model's own trip on `cycle` with `effect` at `x`, as a 10 Hz log.
-fn own_trip_csv(v: &Vehicle, cycle: &str, effect: EffectKind, x: f64) -> String {
+fn own_trip_csv(v: &Vehicle, cycle: &str, effect: EffectKind, x: f64) -> Result<String, Box<dyn std::error::Error>> {
     let p = format!("{}/routes/cycles/{cycle}.csv", concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
-    let r = ecoroute_io::route_csv::parse(&p, &std::fs::read_to_string(&p).expect("a bundled cycle")).expect("the cycle parses");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{p}: {e}"))?;
+    let r = ecoroute_io::route_csv::parse(&p, &text)?;
     let mut w = v.clone();
     effect.apply(&mut w, x);
     let (t, s) = r.to_time_series();
-    let route = Route::from_cycle("own", &t, &s, None).expect("a route");
-    let res = simulate(&w, &route, &SimOptions::default()).expect("the model runs");
+    let route = Route::from_cycle("own", &t, &s, None)?;
+    let res = simulate(&w, &route, &SimOptions::default())?;
     // `ONLY=fuel` or `ONLY=battery`: a log of one of the two channels.
     let only = match (v.engine.is_some(), v.motor.is_some()) {
         (true, false) => "fuel".to_string(),
@@ -33,7 +34,7 @@ fn own_trip_csv(v: &Vehicle, cycle: &str, effect: EffectKind, x: f64) -> String 
     let mut k = 0;
     // `HZ=1`: logged at the cycle's own seconds instead of at 10 Hz.
     let hz: f64 = std::env::var("HZ").ok().and_then(|x| x.parse().ok()).unwrap_or(10.0);
-    let n = (t.last().expect("samples") * hz).round() as usize;
+    let n = (t.last().ok_or_else(|| format!("{p}: no samples"))? * hz).round() as usize;
     for i in 0..=n {
         let ti = i as f64 / hz;
         while k + 1 < res.trace.len() && res.trace[k].time_s < ti {
@@ -48,26 +49,27 @@ fn own_trip_csv(v: &Vehicle, cycle: &str, effect: EffectKind, x: f64) -> String 
             _ => format!("{ti:.1},{sp:.4},{:.6},{:.6}\n", st.fuel_w / 1000.0, st.battery_terminal_w / 1000.0),
         };
     }
-    out
+    Ok(out)
 }
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cases = [(EffectKind::AccessoryPower, 0.0), (EffectKind::AccessoryPower, 2000.0), (EffectKind::Mass, 250.0), (EffectKind::Headwind, 5.0), (EffectKind::RollingResistance, 1.3)];
     let (mut right, mut n) = (0, 0);
     // `PRESETS=a,b,…`: other presets (a BEV's log has its battery, a
     // conventional car's its fuel).
     let ids = std::env::var("PRESETS").unwrap_or_else(|_| "camaro-phev,volt-2012,insight-2010".into());
     for id in ids.split(',') {
-        let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&ecoroute_model::presets::preset(id).expect("a preset"))).expect("it builds");
+        let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&ecoroute_model::presets::preset(id)?))?;
         for cycle in ["udds", "us06", "hwfet"] {
             for (e, x) in cases {
-                let csv = own_trip_csv(&v, cycle, e, x);
+                let csv = own_trip_csv(&v, cycle, e, x)?;
                 // `WRITE_DIR=dir`: each case's log is also written there.
                 if let Ok(dir) = std::env::var("WRITE_DIR") {
-                    std::fs::write(format!("{dir}/{id}-{cycle}-{}-{x}.csv", e.name()), &csv).expect("the log is written");
+                    let out = format!("{dir}/{id}-{cycle}-{}-{x}.csv", e.name());
+                    std::fs::write(&out, &csv).map_err(|e| format!("{out}: {e}"))?;
                 }
-                let trip = measured::parse("own.csv", &csv).expect("the log parses");
-                let d = diagnosis::diagnose(&Adjusted::new(&v), &trip, None).expect("the diagnosis runs");
+                let trip = measured::parse("own.csv", &csv)?;
+                let d = diagnosis::diagnose(&Adjusted::new(&v), &trip, None)?;
                 let expect = if x == 0.0 { "none" } else { e.name() };
                 let ok = d.verdict == expect;
                 right += ok as usize;
@@ -78,4 +80,5 @@ fn main() {
         }
     }
     println!("named right: {right} of {n}");
+    Ok(())
 }

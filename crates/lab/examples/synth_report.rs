@@ -5,24 +5,24 @@
 use ecoroute_model::{fuel::Fuel, presets::preset, units};
 use ecoroute_synth::{generate, simulate_truth, Injection, Noise, Sample, SynthCar, Target, Truth};
 
-fn target(name: &str) -> Target {
+fn target(name: &str) -> Result<Target, Box<dyn std::error::Error>> {
     let path = format!("{}/../../routes/cycles/{name}.csv", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("bundled route");
-    Target::from_route(&ecoroute_io::route_csv::parse(&path, &text).expect("route parses"))
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;
+    Ok(Target::from_route(&ecoroute_io::route_csv::parse(&path, &text)?))
 }
 
-fn car(id: &str) -> SynthCar {
-    SynthCar::from_spec(&preset(id).expect("preset")).expect("synthetic car")
+fn car(id: &str) -> Result<SynthCar, Box<dyn std::error::Error>> {
+    Ok(SynthCar::from_spec(&preset(id)?)?)
 }
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let km = |t: &Target| t.distance_m() / 1000.0;
     println!("\n| car | cycle | injection | truth | energy | per km | vs baseline |");
     println!("|---|---|---|---|---|---|---|");
     for (id, bev) in [("i3-2014", true), ("camry-2018", false)] {
-        let c = car(id);
+        let c = car(id)?;
         for name in ["udds", "hwfet"] {
-            let t = target(name);
+            let t = target(name)?;
             let mut base = 0.0;
             for inj in Injection::samples(bev) {
                 let trip = generate(&c, &t, inj, Noise { level: 1.0 }, 1);
@@ -42,7 +42,7 @@ fn main() {
     }
     let rms = |tr: &Truth| (tr.samples.iter().map(|s| (s.v_mps - s.target_mps).powi(2)).sum::<f64>() / tr.samples.len() as f64).sqrt();
     for (id, name) in [("i3-2014", "udds"), ("i3-2014", "hwfet"), ("camry-2018", "udds"), ("camry-2018", "hwfet")] {
-        let tr = simulate_truth(&car(id), &target(name), Injection::None, 1).unwrap();
+        let tr = simulate_truth(&car(id)?, &target(name)?, Injection::None, 1)?;
         let l = &tr.ledger;
         let moving: Vec<&Sample> = tr.samples.iter().filter(|s| s.v_mps > 0.0).collect();
         let mean_rpm = moving.iter().map(|s| s.engine_rpm).sum::<f64>() / moving.len() as f64;
@@ -54,7 +54,8 @@ fn main() {
         );
         println!("{l:#?}");
     }
-    let cold = simulate_truth(&car("camry-2018"), &target("udds"), Injection::ColdStart { ambient_c: 20.0 }, 1).unwrap();
+    let cold = simulate_truth(&car("camry-2018")?, &target("udds")?, Injection::ColdStart { ambient_c: 20.0 }, 1)?;
     let warm = cold.samples.iter().find(|s| s.coolant_c >= 89.9).map_or(f64::NAN, |s| s.t_s);
     println!("camry-2018 udds cold start at 20 °C: coolant reaches 90 °C after {warm:.0} s");
+    Ok(())
 }

@@ -12,25 +12,25 @@ use ecoroute_io::measured;
 use ecoroute_synth::{self as synth, Injection, Noise, SynthCar};
 use ecoroute_model::vehicle::Vehicle;
 
-fn main() {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let route_i: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(0);
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50_011);
-    let spec = ecoroute_model::presets::preset("camry-2018").unwrap();
-    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&spec)).unwrap();
+    let spec = ecoroute_model::presets::preset("camry-2018")?;
+    let v = Vehicle::from_spec(&ecoroute_diagnosis::diagnosis_spec(&spec))?;
     // `ENGINE_SPEED=1`: the logs also have the engine speed, which the model's engine runs at.
-    let car = SynthCar { log_engine_speed: std::env::var("ENGINE_SPEED").is_ok(), ..SynthCar::from_spec(&spec).unwrap() };
+    let car = SynthCar { log_engine_speed: std::env::var("ENGINE_SPEED").is_ok(), ..SynthCar::from_spec(&spec)? };
     // `NOISE=1`: the test trip's sensors at the check's level (the calibration stays at 0).
     let noise = Noise { level: 0.0 };
     let test_noise = Noise { level: std::env::var("NOISE").ok().and_then(|s| s.parse().ok()).unwrap_or(0.0) };
     let cal = synth::generate(&car, &check::calibration_target(), Injection::None, noise, 51_000);
-    let (adj, c) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv).unwrap()).unwrap();
+    let (adj, c) = diagnosis::calibrate(&v, &measured::parse(&cal.name, &cal.csv)?)?;
     eprintln!("calibration: {:?}", c.effects.iter().map(|p| (p.name.clone(), p.magnitude)).collect::<Vec<_>>());
     // Route index 9: the calibration drive itself, on the calibration's own seed.
     let cal_target = check::calibration_target();
     let (target, seed) = if route_i == 9 { (&cal_target, 51_000) } else { (&check::targets(false)[route_i], seed) };
     let st = synth::generate(&car, target, Injection::None, test_noise, seed);
-    let truth = synth::simulate_truth(&car, target, Injection::None, seed).unwrap();
+    let truth = synth::simulate_truth(&car, target, Injection::None, seed)?;
     // `TRUE_ELEV=1` / `TRUE_SPEED=1`: that column of the noisy log replaced by
     // the synthetic car's truth (which sensor's noise moves the gap).
     let (te, ts) = (std::env::var("TRUE_ELEV").is_ok(), std::env::var("TRUE_SPEED").is_ok());
@@ -53,8 +53,8 @@ fn main() {
             format!("{}\n", f.join(","))
         })
         .collect();
-    let mt = measured::parse(&st.name, &csv).unwrap();
-    let mut data = TripData::new(&mt, &adj.vehicle).unwrap();
+    let mt = measured::parse(&st.name, &csv)?;
+    let mut data = TripData::new(&mt, &adj.vehicle)?;
     data.discrepancy = adj.discrepancy.clone();
     let (tr, e) = data.step_energies(&adj.vehicle, &adj.post);
     let mut cats: std::collections::BTreeMap<&str, (f64, f64, f64, usize)> = Default::default();
@@ -101,4 +101,5 @@ fn main() {
             println!("{:7.1} v {:5.2} a {:+5.2} meas {:6.2} kW model {:6.2} kW | model g{} {:5.0} rpm | synth g{} {:5.0} rpm", r.0, r.1, r.2, r.3, r.4, r.5, r.6, r.7, r.8);
         }
     }
+    Ok(())
 }

@@ -63,6 +63,16 @@ pub(crate) fn number(flag: &str, v: std::ffi::OsString) -> Result<f64, Failure> 
     s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| Failure::Usage(format!("{flag}: expected a number, got `{s}`")))
 }
 
+/// synth's `--noise`: a sensor noise level of at least 0 (the generator
+/// scales every sensor's noise by it and would take a negative one as 0).
+pub(crate) fn noise_level(v: std::ffi::OsString) -> Result<f64, Failure> {
+    let x = number("--noise", v)?;
+    if x < 0.0 {
+        return Err(Failure::Usage(format!("--noise: expected a level of 0 (perfect sensors) or more, got {x}")));
+    }
+    Ok(x)
+}
+
 /// `--model`'s value: the model's form.
 pub(crate) fn form(p: &mut lexopt::Parser) -> Result<Form, Failure> {
     let s = text(p.value()?);
@@ -257,7 +267,7 @@ impl Parse for SynthArgs {
         match name {
             "route" => self.routes.push(text(p.value()?)),
             "inject" => self.inject = Some(text(p.value()?)),
-            "noise" => self.noise = Some(number("--noise", p.value()?)?),
+            "noise" => self.noise = Some(noise_level(p.value()?)?),
             "torque" => self.torque = true,
             "engine-speed" => self.engine_speed = true,
             "seed" => self.seed = Some(number("--seed", p.value()?)?),

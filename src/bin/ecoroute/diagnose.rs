@@ -218,8 +218,7 @@ pub(crate) fn cmd_pair(a: &PairArgs) -> Result<(), Failure> {
         return Err(Failure::Usage("pair needs --measured LOG and --track GPX".into()));
     };
     let trip = read_measured(log, a.track.as_deref())?;
-    print!("{}", trip.to_csv(&trip.notes));
-    Ok(())
+    write_stdout(&[&trip.to_csv(&trip.notes)])
 }
 
 pub(crate) fn print_verdict(verdict: &str, reason: &str, effects: &[diagnosis::EffectReport]) {

@@ -77,6 +77,6 @@ pub(crate) fn cmd_synth(a: &SynthArgs) -> Result<(), Failure> {
     let noise = Noise { level: a.noise.unwrap_or(1.0) };
     let seed = a.seed.unwrap_or(1.0).max(0.0) as u64;
     let t = synth::try_generate(&car, &target, injection, noise, seed)?;
-    print!("# name: {}\n# synthetic: ecoroute synth, injected {} (truth {}), energy {:.0} kJ ({:.0} kJ without)\n{}", t.name, t.injection.name(), t.truth_magnitude.map_or("-".to_string(), |m| format!("{m:.4}")), t.energy_j / 1000.0, t.energy_without_j / 1000.0, t.csv);
-    Ok(())
+    let head = format!("# name: {}\n# synthetic: ecoroute synth, injected {} (truth {}), energy {:.0} kJ ({:.0} kJ without)\n", t.name, t.injection.name(), t.truth_magnitude.map_or("-".to_string(), |m| format!("{m:.4}")), t.energy_j / 1000.0, t.energy_without_j / 1000.0);
+    write_stdout(&[&head, &t.csv])
 }

@@ -26,6 +26,19 @@ macro_rules! say {
     }};
 }
 
+/// Writes `parts` to stdout as they are, through one lock. A closed pipe
+/// (`| head -1`) ends the output quietly with success, as `say!` does;
+/// any other write error (a full disk) is an error naming stdout.
+pub(crate) fn write_stdout(parts: &[&str]) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let written = parts.iter().try_for_each(|p| out.write_all(p.as_bytes())).and_then(|()| out.flush());
+    match written {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure::Input(Error::input("stdout", e.to_string()))),
+        _ => Ok(()),
+    }
+}
+
 #[macro_use]
 mod help;
 mod args;
