@@ -654,3 +654,58 @@ proptest! {
         prop_assert_eq!(&back.battery_power_w, &j.battery_power_w);
     }
 }
+
+/// A preset's JSON with random edits: numbers scaled, optional keys dropped,
+/// a key the preset lacks added (what the page's vehicle form does to it).
+fn edited_preset() -> impl Strategy<Value = (serde_json::Value, serde_json::Value)> {
+    let ids: Vec<&'static str> = presets::PRESETS.iter().map(|(id, _)| *id).collect();
+    (prop::sample::select(ids), prop::collection::vec((0usize..64, 0.5f64..2.0, 0u8..3), 0..8)).prop_map(|(id, edits)| {
+        let base = serde_json::to_value(presets::preset(id).unwrap()).unwrap();
+        let mut cur = base.clone();
+        /// Edits the `at`-th leaf (depth first); returns how many leaves it passed.
+        fn edit(v: &mut serde_json::Value, at: usize, f: &mut dyn FnMut(&mut serde_json::Value)) -> usize {
+            match v {
+                serde_json::Value::Object(m) => m.values_mut().fold(0, |n, x| n + if n <= at { edit(x, at - n, f) } else { 0 }),
+                leaf => {
+                    if at == 0 {
+                        f(leaf);
+                    }
+                    1
+                }
+            }
+        }
+        for (at, scale, how) in edits {
+            let n = edit(&mut cur.clone(), usize::MAX, &mut |_| {});
+            edit(&mut cur, at % n, &mut |leaf| match how {
+                0 => if let Some(x) = leaf.as_f64() { *leaf = serde_json::json!(x * scale) },
+                1 => *leaf = serde_json::json!({ "added_w": scale }),
+                _ => *leaf = serde_json::Value::Null,
+            });
+        }
+        fn drop_nulls(v: &mut serde_json::Value) {
+            if let serde_json::Value::Object(m) = v {
+                m.retain(|_, x| !x.is_null());
+                m.values_mut().for_each(drop_nulls);
+            }
+        }
+        drop_nulls(&mut cur);
+        (base, cur)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// 8. The page's vehicle overrides: `patch` is the inverse of `merge`
+    /// (merging the patch from a preset to an edited spec gives the edited
+    /// spec), and a spec patched against itself is the empty patch.
+    #[test]
+    fn patch_inverts_merge((base, cur) in edited_preset()) {
+        use ecoroute::vehicle::{merge, patch};
+        let p = patch(&base, &cur);
+        let mut back = base.clone();
+        merge(&mut back, &p);
+        prop_assert_eq!(&back, &cur);
+        prop_assert_eq!(patch(&cur, &cur), serde_json::json!({}));
+    }
+}

@@ -6,7 +6,6 @@
 //   vehicle-form.js  the vehicle panel          routes-panel.js  the routes and the editor
 //   results.js       ranking, breakdown, plots  link.js          share link and storage
 //   event-mode.js    the slides                 text.js          every display text and number format
-//   rust-copies.js   JS copies of Rust logic, until the model exports them
 //   diagnose.js      the diagnosis view         model.js         the wasm boundary
 
 import { $ } from './dom.js';
@@ -17,7 +16,6 @@ import { showError, clearError } from './messages.js';
 import { PREFIX } from './share.js';
 import { DiagnosisView } from './diagnose.js';
 import { specFor, renderVehicle, fillPresets, wireVehicle } from './vehicle-form.js';
-import { inForm } from './rust-copies.js';
 import { renderRoutes, fillBundled, wireRoutes, editor } from './routes-panel.js';
 import { evaluate, rerank, renderResults, renderAnswer } from './results.js';
 import { initLink, persist, persistSoon, copyLink, applyComparison, openFragment } from './link.js';
@@ -39,7 +37,7 @@ const diagView = new DiagnosisView({
   cancelDiagnosis: () => cancelDiagnosis(),
   canStop: () => HAS_WORKERS,
   // The spec the diagnosis runs, in the page's form (a new form re-runs it, as a new vehicle does).
-  spec: () => (derived.spec ? inForm(derived.spec, state.model) : null),
+  spec: () => (derived.spec ? call('spec_in_form', derived.spec, state.model) : null),
   vehicleName: () => (derived.spec ? derived.spec.name : ''),
   showError, clearError,
   persist: () => persistSoon(),

@@ -4,10 +4,9 @@
 // the per-window energies to plot them cumulatively.
 
 import { el, clear, $, download } from './dom.js';
-import { num, duration, kwh, fix, pct, DIAG_GROUPS as GROUPS, DIAG_CHANNELS as CHANNELS, MODE_WORDS, T, DIAG as D } from './text.js';
+import { num, duration, kwh, fix, pct, paramText, DIAG_GROUPS as GROUPS, DIAG_CHANNELS as CHANNELS, MODE_WORDS, T, DIAG as D } from './text.js';
 import { MAX_UPLOAD } from './state.js';
 import { lineChart } from './chart.js';
-import { paramText } from './rust-copies.js';
 
 /** A chosen file's bytes, refused over MAX_UPLOAD. */
 async function readUpload(f) {

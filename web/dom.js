@@ -55,3 +55,6 @@ export function download(fileName, text, type = 'application/json') {
 }
 
 export const COLORS = ['#1b6ac9', '#d9480f', '#2b8a3e', '#9c36b5', '#c92a2a', '#0b7285', '#e67700', '#5f3dc4', '#495057', '#a61e4d'];
+
+/** A plain JSON object (not null, not an array). */
+export const isObj = (o) => o !== null && typeof o === 'object' && !Array.isArray(o);

@@ -9,7 +9,6 @@ import { call } from './engine.js';
 import { decode } from './share.js';
 import { stackedBars } from './chart.js';
 import { specFor } from './vehicle-form.js';
-import { inForm } from './rust-copies.js';
 import { buildRoute } from './routes-panel.js';
 import { breakdownBars, LOSS_COLORS } from './results.js';
 import { build } from './link.js';
@@ -64,7 +63,7 @@ function makeSlides(cases) {
     el('p', { class: 'muted', text: T.eventHelp })));
   const rows = [];
   for (const c of cases) {
-    const req = { vehicle: inForm(c.vehicle, c.comp.model), routes: c.routes.map((r) => ({ name: r.name, nodes: r.nodes })), weight: c.comp.weight, objective: c.comp.objective, max_series_points: 400 };
+    const req = { vehicle: call('spec_in_form', c.vehicle, c.comp.model), routes: c.routes.map((r) => ({ name: r.name, nodes: r.nodes })), weight: c.comp.weight, objective: c.comp.objective, max_series_points: 400 };
     if (c.comp.soc !== null && c.vehicle.powertrain !== 'conventional') req.soc_initial_pct = c.comp.soc;
     if (c.vehicle.powertrain === 'phev') req.charge_balance = c.comp.chargeBalance;
     const res = call('evaluate', req);

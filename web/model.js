@@ -74,6 +74,9 @@ export function wrap(m, presets) {
       return cut < 0 ? structuredClone(p.spec) : J(m.apply_variant(S(p.spec), id.slice(cut + 1)));
     },
     check_vehicle: (spec) => J(m.check_vehicle(S(spec))),
+    merge_vehicle: (base, patch) => J(m.merge_vehicle(S(base), S(patch || {}))),
+    vehicle_patch: (base, cur) => J(m.vehicle_patch(S(base), S(cur))),
+    spec_in_form: (spec, form) => J(m.spec_in_form(S(spec), form)),
     parse_vehicle: (file, text) => J(m.parse_vehicle(file, text)),
     /** 'gpx' (read by the on-demand module) or 'text' (CSV, route JSON). */
     route_format: (file, text) => m.route_format(file, text.trimStart().slice(0, 256)),

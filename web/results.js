@@ -9,11 +9,10 @@ import { call } from './engine.js';
 import { HYBRID_MODE } from './model.js';
 import { showError } from './messages.js';
 import { lineChart, stackedBars } from './chart.js';
-import { inForm, unbalanced } from './rust-copies.js';
 
 /** The model's evaluate request for `routes` and `vehicle` (a checked spec) with the page's options. */
 export function request(routes = state.routes, vehicle = derived.spec) {
-  const req = { vehicle: inForm(vehicle, state.model), routes: routes.map((r) => ({ name: r.name, nodes: r.nodes })), weight: state.weight, objective: state.objective, max_series_points: 1500 };
+  const req = { vehicle: call('spec_in_form', vehicle, state.model), routes: routes.map((r) => ({ name: r.name, nodes: r.nodes })), weight: state.weight, objective: state.objective, max_series_points: 1500 };
   if (vehicle.powertrain !== 'conventional' && state.soc !== null) req.soc_initial_pct = state.soc;
   if (vehicle.powertrain === 'phev') req.charge_balance = state.chargeBalance;
   return req;
@@ -125,8 +124,7 @@ export function renderResults() {
   const names = state.routes.map((r) => r.name);
   // warnings
   result.results.forEach((res, i) => {
-    const note = unbalanced(res.summary);
-    if (note) warn.append(el('p', { class: 'warning', dataset: { k: 'charge-balance' } }, el('strong', { text: names[i] }), T.noteEnd(note)));
+    if (res.summary.unbalanced) warn.append(el('p', { class: 'warning', dataset: { k: 'charge-balance' } }, el('strong', { text: names[i] }), T.noteEnd(T.unbalanced(res.summary))));
     for (const w of res.warnings) {
       warn.append(el('p', { class: 'warning' }, el('strong', { text: names[i] }), T.warning(w, u)));
     }

@@ -9,7 +9,6 @@ import { call, callDiagnosis } from './engine.js';
 import { showError, clearError } from './messages.js';
 import { quantiseNodes } from './share.js';
 import { Editor } from './editor.js';
-import { inForm } from './rust-copies.js';
 
 // Fetched while the module compiles (neither needs the other).
 const routeIndex = fetch('routes/index.json').then((r) => r.json());
@@ -169,7 +168,7 @@ export const editor = new Editor($('#editor-panel'), {
     const route = call('route_from_profile', profile);
     let series = null;
     try {
-      const res = call('evaluate', { vehicle: inForm(derived.spec, state.model), routes: [{ name: route.name, nodes: route.nodes }], weight: 0.5, objective: 'energy', max_series_points: 400 });
+      const res = call('evaluate', { vehicle: call('spec_in_form', derived.spec, state.model), routes: [{ name: route.name, nodes: route.nodes }], weight: 0.5, objective: 'energy', max_series_points: 400 });
       series = res.results[0].series;
     } catch { /* the elevation plot needs a valid vehicle; the route itself is fine */ }
     return { route, series };

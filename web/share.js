@@ -24,6 +24,8 @@
 //   when the page ran the thesis' sub-models: it opens in the thesis form,
 //   so that it shows what its sender saw.
 
+import { isObj } from './dom.js';
+
 export const PREFIX = 'v1.';
 const MAX_INFLATED = 2 * 1024 * 1024;
 const MAX_FRAGMENT = 4 * 1024 * 1024;
@@ -193,7 +195,6 @@ function unpackDiagnosis(w) {
 // ---- validation helpers ----
 
 function fail(msg) { throw new Error(`This link is not valid: ${msg}.`); }
-const isObj = (o) => o !== null && typeof o === 'object' && !Array.isArray(o);
 function str(v, where, max = 200) {
   if (typeof v !== 'string') fail(`${where}: expected text`);
   if (v.length > max) fail(`${where}: longer than ${max} characters`);

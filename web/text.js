@@ -49,6 +49,9 @@ export function duration(s) {
 export const kwh = (kj) => kj / 3600;
 /** A number without a “-0” when it rounds to zero. */
 export const fix = (v, d) => { const t = num(v, d); return /^-0(\.0*)?$/.test(t) ? t.slice(1) : t; };
+
+/** A fitted parameter (`ParamReport`) as `magnitude ± uncertainty unit`, to the decimals the diagnosis gives it (`digits`). */
+export const paramText = (p) => `${fix(p.magnitude, p.digits)} ± ${num(p.uncertainty, p.digits)} ${p.unit}`;
 /** A signed percentage as the Rust texts show it: a gap that rounds to zero is “+0.0 %”. */
 export const pct = (v, d = 1) => { if (!Number.isFinite(v)) return '–'; const t = fix(v, d); return `${t.startsWith('-') ? '' : '+'}${t} %`; };
 /** A count with thousands separators (link lengths). */
@@ -337,6 +340,8 @@ export const T = {
   weightValue: (w) => `${w.toFixed(2)} — ${w < 0.34 ? 'mostly time' : w > 0.66 ? 'mostly energy' : 'balanced'}`,
   warning: (w, u) => `: ${w.message}, worst ${num(w.worst, 1)}; first at ${num(w.first_distance_m * u.distShort.f, 0)} ${u.distShort.name} (${num(w.first_time_s, 0)} s), ${w.steps} step${w.steps === 1 ? '' : 's'}.`,
   noteEnd: (note) => `: ${note}.`,
+  /** A summary's `unbalanced` (charge balancing did not converge) in words. */
+  unbalanced: (s) => `charge balancing did not converge: SOC ${num(s.soc_initial_pct, 2)} % → ${num(s.soc_final_pct, 2)} %; the energy includes ${s.unbalanced === 'grid_recharge' ? 'the grid energy to recharge the difference' : 'the SOC correction'}`,
   addRoutes: 'Add routes to compare.',
   breakdownTitle: 'Energy at the wheels and every loss, kWh (net over the route)',
   kwhUnit: 'kWh',

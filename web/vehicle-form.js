@@ -2,18 +2,17 @@
 // Table H-1 inputs, the initial SOC, charge balancing and the model's form.
 // The model checks every spec (`check_vehicle`); this file only edits it.
 
-import { el, clear, $, download } from './dom.js';
+import { el, clear, $, download, isObj } from './dom.js';
 import { T, FIELD_TEXT } from './text.js';
 import { state, derived, MAX_VEHICLE_FILE } from './state.js';
 import { call } from './engine.js';
 import { showError, clearError } from './messages.js';
-import { isObj, merge, diff, inForm } from './rust-copies.js';
 
 /** The checked spec of `vehicle` ({preset, overrides} or {custom}); throws with the model's message. */
 export function specFor(vehicle) {
   if (vehicle.custom) return call('check_vehicle', vehicle.custom);
   const base = call('preset', vehicle.preset);
-  return call('check_vehicle', merge(base, vehicle.overrides));
+  return call('check_vehicle', call('merge_vehicle', base, vehicle.overrides));
 }
 
 // The form's fields, in order (labels and units in text.js FIELD_TEXT): `choices` the
@@ -123,7 +122,7 @@ function setVehicleSpec(next) {
   if (state.vehicle.custom) state.vehicle = { custom: next };
   else {
     const base = call('preset', state.vehicle.preset);
-    state.vehicle = { preset: state.vehicle.preset, overrides: diff(base, next) };
+    state.vehicle = { preset: state.vehicle.preset, overrides: call('vehicle_patch', base, next) };
   }
   derived.spec = next;
   renderVehicle(false);
@@ -181,7 +180,7 @@ export function wireVehicle(onChange) {
     derived.spec = specFor(state.vehicle); renderVehicle(); changed();
   });
   // In the page's form, so that the file runs as here (in the CLI, or imported again).
-  $('#vehicle-export').addEventListener('click', () => download(`${derived.spec.id || 'vehicle'}.json`, JSON.stringify(inForm(derived.spec, state.model), null, 2) + '\n'));
+  $('#vehicle-export').addEventListener('click', () => download(`${derived.spec.id || 'vehicle'}.json`, JSON.stringify(call('spec_in_form', derived.spec, state.model), null, 2) + '\n'));
   $('#vehicle-file').addEventListener('change', async (e) => {
     clearError();
     const f = e.target.files[0];

@@ -15,8 +15,10 @@ use crate::selection::Selection;
 use crate::adjusted::Adjusted;
 use crate::gap_pct;
 
+/// A fitted parameter. Written with `digits`, the decimals its text rounds
+/// to (`digits_for`), so the page shows it as the command does.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(into = "ParamWire", from = "ParamWire")]
 pub struct ParamReport {
     pub name: String,
     pub magnitude: f64,
@@ -25,9 +27,36 @@ pub struct ParamReport {
     pub at_bound: bool,
 }
 
+/// [`ParamReport`] as JSON: its fields and `digits` (read back and
+/// ignored; a file written before it had none).
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParamWire {
+    name: String,
+    magnitude: f64,
+    unit: String,
+    uncertainty: f64,
+    at_bound: bool,
+    #[serde(default)]
+    digits: usize,
+}
+
+impl From<ParamReport> for ParamWire {
+    fn from(p: ParamReport) -> Self {
+        let digits = digits_for(p.magnitude, p.uncertainty);
+        ParamWire { name: p.name, magnitude: p.magnitude, unit: p.unit, uncertainty: p.uncertainty, at_bound: p.at_bound, digits }
+    }
+}
+
+impl From<ParamWire> for ParamReport {
+    fn from(p: ParamWire) -> Self {
+        ParamReport { name: p.name, magnitude: p.magnitude, unit: p.unit, uncertainty: p.uncertainty, at_bound: p.at_bound }
+    }
+}
+
 impl ParamReport {
     /// `magnitude ± uncertainty unit` for text, rounded as the page rounds
-    /// it (`paramText` in web/diagnose.js): the uncertainty to two
+    /// it (`T.param` in web/text.js, from `digits`): the uncertainty to two
     /// significant digits and the magnitude to the same decimal place, so a
     /// heater reads "1835 ± 177 W added" and a regen fraction "0.807 ± 0.032".
     pub fn text(&self) -> String {

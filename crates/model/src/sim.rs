@@ -70,6 +70,17 @@ pub struct TimeShare {
     pub pct: f64,
 }
 
+/// How the energy of a route that charge balancing could not balance
+/// carries its SOC difference (`Summary::energy_kj`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unbalanced {
+    /// The battery was depleted: the grid energy to recharge it is included.
+    GridRecharge,
+    /// The battery was charged: the SOC correction (Eq 3-81) is included.
+    SocCorrection,
+}
+
 /// Outputs of 3.5 and Appendix A.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
@@ -94,6 +105,11 @@ pub struct Summary {
     pub soc_corrected_fuel_kj: f64,
     pub k_soc: f64,
     pub charge_balanced: Option<bool>,
+    /// Charge balancing ended without converging (`charge_balanced` false):
+    /// the route starts and ends at different SOCs, and the energy ranked
+    /// carries the difference this way. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unbalanced: Option<Unbalanced>,
     /// The energy routes are ranked by, kJ: fuel (conventional), grid (BEV),
     /// PHEV: SOC-corrected fuel in the thesis form; in the default form fuel
     /// + grid when the battery was depleted, SOC-corrected fuel when charged.
@@ -609,6 +625,7 @@ fn finish(v: &Vehicle, route: &Route, mut r: Run, charge_balanced: Option<bool>)
         soc_corrected_fuel_kj: soc_corr_j / 1000.0,
         k_soc: v.k_soc,
         charge_balanced,
+        unbalanced: (charge_balanced == Some(false)).then(|| if e_int_j >= 0.0 { Unbalanced::GridRecharge } else { Unbalanced::SocCorrection }),
         energy_kj: energy_j / 1000.0,
         ghg_g,
         peu_kwh,

@@ -261,6 +261,17 @@ impl VehicleSpec {
         self.model = Some(ModelSpec { form: Some(form), ..Default::default() });
         self
     }
+
+    /// The spec as the page runs it in `form`: the thesis form is written
+    /// (`model.form`), the default form left out (a spec without one runs
+    /// it); unlike [`VehicleSpec::in_form`], the sub-models an imported
+    /// vehicle sets apart (`model.motor`, ...) stay as it sets them.
+    pub fn with_form(mut self, form: Form) -> VehicleSpec {
+        let mut model = self.model.take().unwrap_or_default();
+        model.form = (form == Form::Thesis).then_some(form);
+        self.model = (model != ModelSpec::default()).then_some(model);
+        self
+    }
 }
 
 /// Parses a vehicle spec from JSON, naming the file and position on error.
@@ -307,4 +318,45 @@ pub fn merge(base: &mut serde_json::Value, patch: &serde_json::Value) {
         }
         (b, p) => *b = p.clone(),
     }
+}
+
+/// The inverse of [`merge`]: the patch that takes `base` to `cur` (a key
+/// `cur` lacks is `null`, objects differ key by key, anything else that
+/// differs is `cur`'s), so `merge(base, patch(base, cur)) == cur`. Numbers
+/// compare by value (`1` equals `1.0`, as in the page's JSON).
+pub fn patch(base: &serde_json::Value, cur: &serde_json::Value) -> serde_json::Value {
+    use serde_json::{Map, Value};
+    fn same(a: &Value, b: &Value) -> bool {
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => x.as_f64() == y.as_f64(),
+            (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(a, b)| same(a, b)),
+            (Value::Object(x), Value::Object(y)) => x.len() == y.len() && x.iter().all(|(k, a)| y.get(k).is_some_and(|b| same(a, b))),
+            _ => a == b,
+        }
+    }
+    let (Value::Object(b), Value::Object(c)) = (base, cur) else { return cur.clone() };
+    let mut out = Map::new();
+    for (k, bv) in b {
+        match c.get(k) {
+            None => {
+                out.insert(k.clone(), Value::Null);
+            }
+            Some(cv) if bv.is_object() && cv.is_object() => {
+                let d = patch(bv, cv);
+                if d.as_object().is_some_and(|m| !m.is_empty()) {
+                    out.insert(k.clone(), d);
+                }
+            }
+            Some(cv) if !same(bv, cv) => {
+                out.insert(k.clone(), cv.clone());
+            }
+            Some(_) => {}
+        }
+    }
+    for (k, cv) in c {
+        if !b.contains_key(k) {
+            out.insert(k.clone(), cv.clone());
+        }
+    }
+    Value::Object(out)
 }

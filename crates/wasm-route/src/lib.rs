@@ -47,6 +47,32 @@ pub fn check_vehicle(spec: &str) -> Result<String, JsError> {
     to_json(&s)
 }
 
+/// `patch` merged over `base` (`vehicle::merge`: objects merge key by key,
+/// `null` removes, anything else replaces): a preset with the page's overrides.
+#[wasm_bindgen]
+pub fn merge_vehicle(base: &str, patch: &str) -> Result<String, JsError> {
+    let mut b: serde_json::Value = from_json("vehicle", base)?;
+    ecoroute_model::vehicle::merge(&mut b, &from_json("overrides", patch)?);
+    to_json(&b)
+}
+
+/// The overrides that take `base` to `cur` (`vehicle::patch`, the inverse
+/// of `merge_vehicle`): what a share link carries of an edited preset.
+#[wasm_bindgen]
+pub fn vehicle_patch(base: &str, cur: &str) -> Result<String, JsError> {
+    let (b, c): (serde_json::Value, serde_json::Value) = (from_json("vehicle", base)?, from_json("vehicle", cur)?);
+    to_json(&ecoroute_model::vehicle::patch(&b, &c))
+}
+
+/// A spec as the page runs it in the model form `form` ("thesis" or
+/// "default"; `VehicleSpec::with_form`: the sub-models it sets apart stay).
+#[wasm_bindgen]
+pub fn spec_in_form(spec: &str, form: &str) -> Result<String, JsError> {
+    let s: ecoroute_model::VehicleSpec = from_json("vehicle", spec)?;
+    let f = ecoroute_model::form::Form::parse(form).ok_or_else(|| JsError::new(&format!("model form: `{form}` is not a form; expected `thesis` or `default`")))?;
+    to_json(&s.with_form(f))
+}
+
 /// Parses a vehicle JSON file's text.
 #[wasm_bindgen]
 pub fn parse_vehicle(file: &str, text: &str) -> Result<String, JsError> {

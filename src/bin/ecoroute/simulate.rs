@@ -60,8 +60,11 @@ pub(crate) fn to_json(model: &Model, res: &SimResult) -> String {
 /// SOCs, and the energy ranked carries that difference (grid energy when the
 /// battery was depleted, the SOC-corrected fuel when it was charged).
 pub(crate) fn unbalanced(s: &Summary) -> Option<String> {
-    (s.charge_balanced == Some(false)).then(|| {
-        let how = if s.battery_internal_net_kj >= 0.0 { "the grid energy to recharge the difference" } else { "the SOC correction" };
+    s.unbalanced.map(|u| {
+        let how = match u {
+            ecoroute::sim::Unbalanced::GridRecharge => "the grid energy to recharge the difference",
+            ecoroute::sim::Unbalanced::SocCorrection => "the SOC correction",
+        };
         format!("charge balancing did not converge: SOC {:.2} % -> {:.2} %; the energy includes {how}", s.soc_initial_pct, s.soc_final_pct)
     })
 }
