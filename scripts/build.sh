@@ -16,8 +16,8 @@ ensure_node_modules
 # The route module as a cdylib alone: its manifest also lists rlib (its
 # wasm-bindgen tests link it), and a lib built as both is not fully
 # link-time optimized (154 KB gzipped as both, 138 KB alone). The diagnosis
-# module, built for speed, is built as both: alone it is 351 KB instead of
-# 330 KB (speed not measured; docs/decisions.md).
+# module (opt-level 3 for the model and the diagnosis, "s" for the rest:
+# Cargo.toml) is built as both: alone it is larger (docs/decisions.md).
 cargo rustc --profile wasm --target wasm32-unknown-unknown -p ecoroute-wasm-route --lib --crate-type cdylib
 cargo build --profile wasm-diagnose --target wasm32-unknown-unknown -p ecoroute-wasm-diagnose
 rm -rf dist
