@@ -21,3 +21,8 @@ fn evaluate_and_rerank() {
 fn errors_are_exceptions_with_messages() {
     wasm_cases::errors_are_exceptions_with_messages()
 }
+
+#[wasm_bindgen_test]
+fn overrides_and_forms() {
+    wasm_cases::overrides_and_forms()
+}

@@ -60,3 +60,25 @@ pub fn errors_are_exceptions_with_messages() {
     assert!(message(e).contains("parse_gpx"));
     assert!(wasm::last_panic().is_none());
 }
+
+/// The vehicle form's overrides: an edited preset goes to a patch and back,
+/// and a spec runs in a form with the sub-models it sets apart kept.
+pub fn overrides_and_forms() {
+    let spec = json(&wasm::preset_info("presets/leaf-2013.json", LEAF).unwrap())["spec"].clone();
+    let mut cur = spec.clone();
+    cur["glider"]["mass_kg"] = serde_json::json!(1600.0);
+    cur["driveline"].as_object_mut().unwrap().remove("n_per_v_rpm_per_mph").unwrap();
+    let patch = json(&wasm::vehicle_patch(&spec.to_string(), &cur.to_string()).unwrap());
+    assert_eq!(patch["glider"], serde_json::json!({ "mass_kg": 1600.0 }));
+    assert_eq!(patch["driveline"], serde_json::json!({ "n_per_v_rpm_per_mph": null }));
+    assert_eq!(json(&wasm::merge_vehicle(&spec.to_string(), &patch.to_string()).unwrap()), cur);
+    let mut imported = spec.clone();
+    imported["model"] = serde_json::json!({ "motor": "thesis" });
+    let thesis = json(&wasm::spec_in_form(&imported.to_string(), "thesis").unwrap());
+    assert_eq!(thesis["model"], serde_json::json!({ "form": "thesis", "motor": "thesis" }));
+    let default = json(&wasm::spec_in_form(&thesis.to_string(), "default").unwrap());
+    assert_eq!(default["model"], serde_json::json!({ "motor": "thesis" }));
+    assert!(json(&wasm::spec_in_form(&spec.to_string(), "default").unwrap()).get("model").is_none());
+    let e = wasm::spec_in_form(&spec.to_string(), "fast").unwrap_err();
+    assert!(message(e).contains("expected `thesis` or `default`"));
+}
