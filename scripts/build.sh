@@ -32,7 +32,11 @@ cp -r web/. dist/
 # The bundled routes the page offers (listed in web/routes/index.json) come
 # from routes/, the one copy in the repository.
 for f in $(grep -o '"file": "[^"]*"' web/routes/index.json | cut -d'"' -f4); do
-  if [ -f "routes/thesis/$f" ]; then cp "routes/thesis/$f" dist/routes/; else cp "routes/cycles/$f" dist/routes/; fi
+  found=
+  for d in routes/demo routes/thesis routes/cycles; do
+    if [ -f "$d/$f" ]; then cp "$d/$f" dist/routes/; found=1; break; fi
+  done
+  [ -n "$found" ] || { echo "web/routes/index.json lists $f, which is in none of routes/demo, routes/thesis, routes/cycles" >&2; exit 1; }
 done
 # The vehicle presets the page offers (web/presets/index.json) are data, not
 # code: fetched like the routes, from presets/, the one copy (the CLI compiles

@@ -21,7 +21,7 @@ fn route(rel: &str) -> Route {
 
 fn bundled_routes() -> Vec<String> {
     let mut out = Vec::new();
-    for dir in ["routes/cycles", "routes/thesis", "routes/thesis/sensitivity"] {
+    for dir in ["routes/cycles", "routes/demo", "routes/thesis", "routes/thesis/sensitivity"] {
         for e in std::fs::read_dir(root().join(dir)).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "csv") {

@@ -654,7 +654,8 @@ routes/cycles/        EPA drive schedules, time form (copies)
 routes/thesis/        the example routes of thesis Section 5.3 (Town 1, Bypass 1, Town 2, Bypass 2)
 routes/thesis/alt/    town2-g1.csv: a Town 2 variant reconciled with Table G-1 (hypothesis)
 routes/thesis/sensitivity/  the 36 routes A..AJ of thesis Section 5.2 / Table F-1
-routes/tools/         make_routes.py
+routes/demo/          the page's default demo: three invented ways across one town (its README.md; make_demo.py)
+routes/tools/         make_routes.py, make_demo.py
 ```
 
 "The thesis" is Tamaro, *Vehicle Powertrain Model to Predict Energy Consumption for Ecorouting
