@@ -11,10 +11,17 @@ export const MAX_UPLOAD = 50 * 1024 * 1024;
 /** The largest vehicle file read (T.vehicleTooLarge says it). */
 export const MAX_VEHICLE_FILE = 1048576;
 
-/** The comparison a first visit opens. */
-export const DEFAULT = { routes: [{ kind: 'bundled', file: 'town1.csv', name: 'Town 1' }, { kind: 'bundled', file: 'bypass1.csv', name: 'Bypass 1' }], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default' };
-/** The presets event mode compares when it opens without a link. */
-export const EVENT_PRESETS = ['camaro-bev', 'camaro-conv', 'camaro-phev'];
+/**
+ * The comparison a first visit opens: three ways across one town (routes/demo/README.md) for a
+ * midsize petrol car, for which the longer, steady ring road wins; for an EV the short stop-and-go
+ * way through the centre wins, and with the slider at "fastest" the motorway wins for every car.
+ */
+export const DEFAULT = {
+  routes: [{ kind: 'bundled', file: 'centre.csv', name: 'Through the centre' }, { kind: 'bundled', file: 'ring-road.csv', name: 'Ring road' }, { kind: 'bundled', file: 'motorway.csv', name: 'Motorway' }],
+  vehicle: { preset: 'camry-2018', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default',
+};
+/** The cars event mode also compares the presented routes for (a small EV, a midsize petrol car, a plug-in hybrid): the car changes the answer. */
+export const EVENT_PRESETS = ['i3-2014', 'camry-2018', 'volt-2012'];
 
 /**
  * The comparison. Routes carry their nodes; `vehicle` is {preset, overrides} or {custom};

@@ -56,6 +56,13 @@ const rows = (page) => page.$$eval('[data-testid=ranking] > *', (els) => els.map
   ...Object.fromEntries([...e.querySelectorAll('td[data-k]')].map((td) => [td.dataset.k, td.textContent])),
 })));
 const names = async (page) => (await rows(page)).map((r) => r.route);
+/** The comparison a first visit opens (web/state.js DEFAULT; routes/demo/README.md). */
+const DEFAULT_ROUTES = ['Through the centre', 'Ring road', 'Motorway'];
+const N0 = DEFAULT_ROUTES.length;
+/** Removes the default routes, leaving what the test added. */
+async function removeDefaults(page) {
+  for (const n of DEFAULT_ROUTES) await page.click(`#route-list li[data-route="${n}"] button:text("Remove")`);
+}
 const errorText = (page) => page.textContent('[data-testid=error]');
 const shot = (page, name) => page.screenshot({ path: path.join(ART, name + '.png'), fullPage: true });
 const minutes = (t) => { const [m, s] = t.split(':'); return Number(m) * 60 + Number(s); };
@@ -96,7 +103,7 @@ test('the page loads and ranks the default comparison', async () => {
   const ctx = await context();
   const page = await open(ctx);
   await page.waitForSelector('[data-testid=ranking] > *');
-  assert.deepEqual((await names(page)).sort(), ['Bypass 1', 'Town 1']);
+  assert.deepEqual((await names(page)).sort(), [...DEFAULT_ROUTES].sort());
   const r = await rows(page);
   assert.equal(r[0].rank, '#1');
   assert.equal(await errorText(page), '');
@@ -106,7 +113,7 @@ test('the page loads and ranks the default comparison', async () => {
   // The answer at first sight: the car and its best route against the
   // runner-up, in one sentence above the page's panels.
   const answer = page.locator('[data-testid=answer]');
-  assert.match(await answer.textContent(), /^For the .+: (Town 1|Bypass 1) uses \d+ % (less|more) energy than (Town 1|Bypass 1) and takes /);
+  assert.match(await answer.textContent(), /^For the .+: (Through the centre|Ring road|Motorway) uses \d+ % (less|more) energy than (Through the centre|Ring road|Motorway) and takes /);
   assert.ok((await answer.boundingBox()).y < 300, 'the answer is at the top of the page');
   await page.click('[data-testid=tab-diagnose]');
   assert.equal(await answer.isVisible(), false);
@@ -129,7 +136,7 @@ test('a logged drive uploads as a route: a TU Munich-style log (; and Latin-1, 1
   await page.setInputFiles('[data-testid=route-upload]', [file, TRIP]);
   await page.waitForSelector('[data-testid=ranking] > [data-route="TripLike"]');
   assert.equal(await errorText(page), '');
-  assert.equal((await names(page)).length, 4, 'two bundled routes and the two logs');
+  assert.equal((await names(page)).length, N0 + 2, 'the default routes and the two logs');
   const list = await page.textContent('#route-list');
   assert.match(list, /read as a trip log: its speed and the grade from its elevation \(over 150 m\) per second/);
   assert.match(list, /the log's mean ambient temperature, [\d.]+ °C, is not part of a route/);
@@ -144,7 +151,7 @@ test('a logged drive uploads as a route: a TU Munich-style log (; and Latin-1, 1
   await page.setInputFiles('[data-testid=route-upload]', bad);
   await page.waitForFunction(() => /bad-log\.csv: line 3/.test(document.querySelector('[data-testid=error]').textContent));
   assert.match(await errorText(page), /speed_kmh.*fast/);
-  assert.equal((await names(page)).length, 4, 'the routes stay');
+  assert.equal((await names(page)).length, N0 + 2, 'the routes stay');
   await ctx.close();
 });
 
@@ -164,14 +171,14 @@ test('draw a route with the mouse, edit it afterwards', async () => {
   await shot(page, '02-editor');
   await page.click('[data-testid=editor-apply]');
   await page.waitForSelector('[data-testid=ranking] > [data-route="Sketch"]');
-  assert.equal((await names(page)).length, 3);
+  assert.equal((await names(page)).length, N0 + 1);
   // re-open, change the first limit, update
   await page.click('#route-list li[data-route="Sketch"] button:text("Edit")');
   await page.fill('#editor-panel input[aria-label="Speed limit of stretch 1"]', '30');
   await page.press('#editor-panel input[aria-label="Speed limit of stretch 1"]', 'Tab');
   await page.click('[data-testid=editor-apply]');
   await page.waitForSelector('#editor-panel', { state: 'hidden' });
-  assert.equal((await names(page)).length, 3);
+  assert.equal((await names(page)).length, N0 + 1);
   assert.equal(await errorText(page), '');
   await ctx.close();
 });
@@ -181,7 +188,7 @@ test('upload a GPX and a CSV; switch vehicles', async () => {
   const page = await open(ctx);
   await page.setInputFiles('[data-testid=route-upload]', [GPX, path.join(FIX, 'errand.csv')]);
   await page.waitForSelector('[data-testid=ranking] > [data-route="Errand loop"]');
-  assert.equal((await names(page)).length, 4);
+  assert.equal((await names(page)).length, N0 + 2);
   assert.equal(await page.locator('#route-list svg.outline').count(), 1, 'the GPX outline is drawn');
   assert.equal(await errorText(page), '');
   await shot(page, '03-uploads');
@@ -190,12 +197,12 @@ test('upload a GPX and a CSV; switch vehicles', async () => {
     await page.selectOption('[data-testid=vehicle-select]', id);
     await page.waitForFunction((id) => document.querySelector('#vehicle-desc').textContent.length > 0 && document.querySelector('[data-testid=vehicle-select]').value === id, id);
     assert.equal(await errorText(page), '');
-    assert.equal((await rows(page)).length, 4);
+    assert.equal((await rows(page)).length, N0 + 2);
   }
   await page.selectOption('[data-testid=vehicle-select]', 'camaro-conv');
   const conv = await rows(page);
   const e = (rs, n) => rs.find((r) => r.route === n).energy;
-  assert.notEqual(e(conv, 'Town 1'), e(before, 'Town 1'), 'another vehicle, other energy');
+  assert.notEqual(e(conv, 'Ring road'), e(before, 'Ring road'), 'another vehicle, other energy');
   assert.match(conv[0].economy, /L\/100 km/);
   await page.selectOption('[data-testid=units-toggle]', 'us');
   assert.match((await rows(page))[0].economy, /mpg/);
@@ -222,7 +229,7 @@ test('upload a GPX and a CSV; switch vehicles', async () => {
   await page.fill('#vf-glider-mass_kg', '0');
   await page.press('#vf-glider-mass_kg', 'Tab');
   assert.match(await errorText(page), /glider\.mass_kg/);
-  assert.equal((await rows(page)).length, 4);
+  assert.equal((await rows(page)).length, N0 + 2);
   await ctx.close();
 });
 
@@ -232,7 +239,7 @@ test('the time-versus-energy slider flips a short slow route and a long fast one
   await drawByTable(page, 'Short slow', [[3000, 40]]);
   await drawByTable(page, 'Long fast', [[4500, 110]]);
   // keep only the pair
-  for (const n of ['Town 1', 'Bypass 1']) await page.click(`#route-list li[data-route="${n}"] button:text("Remove")`);
+  await removeDefaults(page);
   assert.equal((await names(page)).length, 2);
   const slider = page.locator('[data-testid=weight-slider]');
   await slider.focus();
@@ -267,7 +274,7 @@ test('a copied link reproduces the same ranking and numbers in a fresh page', as
   const ctx = await context();
   const page = await open(ctx);
   await page.setInputFiles('[data-testid=route-upload]', [GPX]);
-  await page.waitForFunction(() => document.querySelectorAll('[data-testid=ranking] > *').length === 3);
+  await page.waitForFunction((n) => document.querySelectorAll('[data-testid=ranking] > *').length === n, N0 + 1);
   await drawByTable(page, 'Drawn A', [[1200, 50], [800, 70]]);
   await page.selectOption('[data-testid=vehicle-select]', 'camaro-phev');
   await page.click('#vehicle-form-box summary');
@@ -282,7 +289,7 @@ test('a copied link reproduces the same ranking and numbers in a fresh page', as
   assert.equal(await errorText(page), '');
   const want = await rows(page);
   const url = await shareUrl(page);
-  t.diagnostic(`link with GPX + 2 bundled + 1 drawn route, PHEV with an override: ${url.length} characters`);
+  t.diagnostic(`link with GPX + ${N0} bundled + 1 drawn route, PHEV with an override: ${url.length} characters`);
   assert.ok(url.includes('#v1.'));
   const ctx2 = await context();
   const fresh = await open(ctx2, url.slice(server.url.length));
@@ -302,7 +309,7 @@ test('a copied link reproduces the same ranking and numbers in a fresh page', as
 test('three drawn routes with a preset vehicle fit in under 2,000 characters', async (t) => {
   const ctx = await context();
   const page = await open(ctx);
-  for (const n of ['Town 1', 'Bypass 1']) await page.click(`#route-list li[data-route="${n}"] button:text("Remove")`);
+  await removeDefaults(page);
   await drawByTable(page, 'Main street', [[400, 50], [900, 50], [300, 30], [1200, 60], [500, 50]]);
   await drawByTable(page, 'Ring road', [[2500, 80], [3000, 100], [1800, 80], [700, 50]]);
   await drawByTable(page, 'Hill pass', [[1000, 60], [1500, 70], [1500, 70], [800, 50], [600, 40], [900, 60]]);
@@ -379,7 +386,7 @@ test('a route named like HTML is shown as text, from a file and from a link', as
   const ctx = await context();
   const page = await open(ctx);
   await page.setInputFiles('[data-testid=route-upload]', path.join(FIX, 'inject.csv'));
-  await page.waitForFunction(() => document.querySelectorAll('[data-testid=ranking] > *').length === 3);
+  await page.waitForFunction((n) => document.querySelectorAll('[data-testid=ranking] > *').length === n, N0 + 1);
   assert.ok((await names(page)).includes(INJECT));
   assert.ok((await page.textContent('[data-testid=ranking]')).includes(INJECT));
   assert.equal(await page.locator('img').count(), 0);
@@ -405,20 +412,22 @@ test('a route named like HTML is shown as text, from a file and from a link', as
 
 test('event mode walks through the default comparison', async () => {
   const ctx = await context();
-  const page = await open(ctx, '#event');
+  // a long interval: the kiosk loop (tests/e2e/event.test.mjs) does not move the slides here
+  const page = await open(ctx, '?event-interval=600000#event');
   await page.waitForSelector('#event:not([hidden]) .event-title');
   await shot(page, '09-event-title');
   await page.keyboard.press('ArrowRight');
   await page.waitForSelector('.event-cards');
-  assert.match(await page.textContent('#event-slide'), /Town 1/);
-  assert.match(await page.textContent('#event-slide'), /Bypass 1/);
+  for (const n of DEFAULT_ROUTES) assert.match(await page.textContent('#event-slide'), new RegExp(n));
+  assert.match(await page.textContent('#event-slide h2'), /^For the Toyota Camry \(2018\)$/);
   await shot(page, '10-event-vehicle');
   const pos = await page.textContent('#event-pos');
   const total = Number(pos.split('/')[1]);
-  assert.equal(total, 8);
+  // title; the Camry's routes and breakdown; the i3's and the Volt's routes; the cars compared
+  assert.equal(total, 6);
   for (let i = 2; i < total; i++) await page.click('#event-next');
-  assert.match(await page.textContent('#event-slide'), /Summary/);
-  assert.match(await page.textContent('#event-slide'), /Camaro/);
+  assert.match(await page.textContent('#event-slide'), /Does the car change the answer\?/);
+  assert.match(await page.textContent('#event-slide'), /Toyota Camry/);
   await shot(page, '11-event-summary');
   await page.keyboard.press('Escape');
   assert.equal(await page.isVisible('[data-testid=ranking]'), true);
@@ -430,7 +439,7 @@ test('a phone-sized viewport works', async () => {
   const page = await ctx.newPage();
   await page.goto(server.url);
   await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
-  assert.equal((await names(page)).length, 2);
+  assert.equal((await names(page)).length, N0);
   await shot(page, '12-phone');
   await ctx.close();
 });
@@ -569,12 +578,12 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   t.diagnostic(`verdict's consistency z = ${z}`);
   assert.ok(Number.isFinite(z) && z > 2, `z ${z}`);
   assert.equal(await page.locator('[data-testid=diagnosis] svg.chart').count(), 2, 'the cumulative energy and the per-window gap');
-  // the route comparison is untouched
+  // the route comparison is untouched (the same routes; the i3 ranks them its own way)
   await page.click('[data-testid=tab-compare]');
-  assert.deepEqual(await names(page), routes);
+  assert.deepEqual((await names(page)).sort(), [...routes].sort());
   await page.click('[data-testid=tab-diagnose]');
   const tripLink = await shareUrl(page);
-  t.diagnostic(`share link with the fixture's diagnosis (i3-2014, 2 bundled routes): ${tripLink.length} characters`);
+  t.diagnostic(`share link with the fixture's diagnosis (i3-2014, ${N0} bundled routes): ${tripLink.length} characters`);
   assert.ok(tripLink.length <= 16384);
   assert.match(await page.textContent('[data-testid=diag-link-info]'), /1 Hz copy/);
   assert.deepEqual(foreign.slice(before), []);
@@ -844,7 +853,7 @@ test('a measured trip without an energy channel: a message naming the file, the 
   assert.equal(want.length, ranked.length);
   await page.setInputFiles('[data-testid=route-upload]', path.join(FIX, 'errand.csv'));
   await page.waitForSelector('[data-testid=ranking] > [data-route="Errand loop"]');
-  assert.equal((await names(page)).length, 3);
+  assert.equal((await names(page)).length, N0 + 1);
   assert.equal(await errorText(page), '');
   // and the view still diagnoses a good file
   await page.click('[data-testid=tab-diagnose]');
