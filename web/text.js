@@ -146,6 +146,36 @@ export const FIELD_TEXT = {
   'regen.max_power_kw': ['Regen max power', 'kW'],
 };
 
+// ---------------------------------------------------------------- the vehicles' friendly names
+
+/**
+ * The bundled presets by id: a friendly name and a generic type, for the
+ * vehicle choice and event mode. The presets' own `name` (the thesis' or the
+ * source's detail, e.g. "HEVT Camaro as a BEV (thesis Section 5 powertrain
+ * variant)") stays one click away. A vehicle not listed here (imported, or a
+ * preset added later) is shown by its own name.
+ */
+export const VEHICLE_NAMES = {
+  'i3-2014': ['BMW i3 (2014)', 'Small EV'],
+  'leaf-2013': ['Nissan Leaf (2013)', 'Small EV'],
+  'camaro-bev': ['Chevrolet Camaro, electric', 'Sports car, electric'],
+  'camry-2018': ['Toyota Camry (2018)', 'Midsize petrol'],
+  'sonata-2013': ['Hyundai Sonata (2013)', 'Midsize petrol'],
+  'fusion-2012': ['Ford Fusion V6 (2012)', 'Midsize petrol'],
+  'chrysler300-2012': ['Chrysler 300 V6 (2012)', 'Large petrol'],
+  'camaro-conv': ['Chevrolet Camaro, V8 (E85 fuel)', 'Sports car, petrol'],
+  'volt-2012': ['Chevrolet Volt (2012)', 'Plug-in hybrid'],
+  'camaro-phev': ['Chevrolet Camaro, plug-in hybrid', 'Plug-in hybrid'],
+  'insight-2010': ['Honda Insight (2010)', 'Hybrid'],
+};
+/** The generic types in the order a vehicle choice would group them. */
+export const VEHICLE_TYPES = ['Small EV', 'Sports car, electric', 'Midsize petrol', 'Large petrol', 'Sports car, petrol', 'Plug-in hybrid', 'Hybrid'];
+const namesOf = (id) => (id ? VEHICLE_NAMES[id] || VEHICLE_NAMES[String(id).split(':')[0]] : null);
+/** A vehicle's friendly name: `v` a spec or a preset (`id`, `name`); its own name if it has none. */
+export const vehicleName = (v) => namesOf(v?.id)?.[0] || v?.name || '';
+/** A vehicle's generic type ('Small EV', ...), or '' if it has none. */
+export const vehicleType = (v) => namesOf(v?.id)?.[1] || '';
+
 // ---------------------------------------------------------------- the diagnosis view (diagnose.js)
 
 /** The diagnosis view's words; the figures in them come from the model's diagnosis. */
@@ -305,11 +335,13 @@ export const T = {
   fieldDefault: 'default',
   fieldLabel: (label, unit) => label + (unit ? ` (${unit})` : ''),
   fieldRequired: (path) => `Vehicle field \`${path}\`: a value is required.`,
-  presetOption: (p) => `${p.name}`,
-  variantOption: (p, v) => `   ${p.name} — variant ${v}`,
+  presetOption: (p) => (vehicleType(p) ? `${vehicleType(p)}: ${vehicleName(p)}` : p.name),
+  variantOption: (p, v) => `   ${vehicleName(p)} — variant ${v}`,
+  /** The group a preset's option belongs in (for an optgroup per generic type; '' = none). */
+  presetGroup: (p) => vehicleType(p),
   importedOption: 'Imported vehicle',
   imported: (name) => `Imported: ${name}`,
-  vehicleDesc: (spec, changed) => `${spec.name} — ${spec.powertrain.toUpperCase()}${changed ? `, ${changed} input${changed > 1 ? 's' : ''} changed from the preset` : ''}.`,
+  vehicleDesc: (spec, changed) => `${vehicleName(spec) !== spec.name ? `${vehicleName(spec)} (${vehicleType(spec)}) — ` : ''}${spec.name} — ${spec.powertrain.toUpperCase()}${changed ? `, ${changed} input${changed > 1 ? 's' : ''} changed from the preset` : ''}.`,
   vehicleTooLarge: (name) => `${name}: a vehicle file is at most 1 MB.`,
   socRange: (v) => `Initial SOC: expected 0 to 100 %, got ${v}.`,
 
@@ -383,19 +415,47 @@ export const T = {
   loading: 'Loading…',
   notShown: 'This comparison could not be shown',
   eventTitle: 'Which route is greener for your car?',
-  eventSubtitle: (routeNames, cases) => `${routeNames.join(' vs ')}${cases.length > 1 ? `, for ${cases.length} vehicles` : `, ${cases[0].vehicle.name}`}`,
-  eventHelp: 'Use the arrow keys or the buttons to go on.',
+  /** `names` the routes, `vehicle` the presented car's friendly name. */
+  eventSubtitle: (names, vehicle) => `${names.length > 1 ? `${names.slice(0, -1).join(', ')} or ${names[names.length - 1]}` : names[0]} — for the ${vehicle}`,
+  /** How the slides rank: the slider `w` and the objective. */
+  eventRankedBy: (w, objective) => {
+    const what = { energy: 'energy', ghg: 'greenhouse gas', peu: 'petroleum use' }[objective] || 'energy';
+    if (w <= 0) return 'Ranked by travel time alone.';
+    if (w >= 1) return `Ranked by ${what} alone.`;
+    return `Ranked by ${what} and travel time, weighed ${Math.round(w * 100)} : ${Math.round((1 - w) * 100)}.`;
+  },
+  eventHelp: 'The slides move on by themselves. Touch, click or press a key to pause; arrows or the buttons go back and forth.',
+  eventCarTitle: (name) => `For the ${name}`,
+  eventAbout: 'About this car',
+  eventAboutText: (modelName, type, powertrain) => `${type ? `${type}. ` : ''}The model runs: ${modelName} (${{ bev: 'battery electric', phev: 'plug-in hybrid', conventional: 'combustion engine' }[powertrain] || powertrain}).`,
+  eventBest: 'Best for this car',
   eventEnergy: (s) => `${num(kwh(s.energy_kj), 2)} kWh`,
-  eventTime: (s, u) => `${duration(s.time_s)} min · ${num(s.distance_m * u.dist.f, 1)} ${u.dist.name}`,
+  eventEnergyNum: (s) => num(kwh(s.energy_kj), 2), eventEnergyUnit: ' kWh',
+  eventTime: (s, u) => `${num(s.time_s / 60, 1)} min · ${num(s.distance_m * u.dist.f, 1)} ${u.dist.name}`,
   eventGhg: (s) => `${num(s.ghg_g, 0)} g CO₂e`,
-  /** The first two of a ranking compared: `de` energy saved in %, `dt` time difference in min. */
   /** The answer above the page: the car, and its best route against the runner-up (`rank::Versus`). */
   answer: (vehicle, v) => `For the ${vehicle}: ${T.eventVerdict(v.best, v.other, v.energy_saved_pct, v.time_longer_s / 60)}`,
+  /** The first two of a ranking compared: `de` energy saved in %, `dt` time difference in min. */
   eventVerdict: (best, other, de, dt) => `${best} uses ${num(Math.abs(de), 0)} % ${de >= 0 ? 'less' : 'more'} energy than ${other} and ${Math.abs(dt) < 0.05 ? 'takes about the same time' : `takes ${num(Math.abs(dt), 1)} min ${dt >= 0 ? 'longer' : 'less'}`}.`,
   eventBreakdown: (name) => `Where the energy goes — ${name}`,
-  eventBarsTitle: 'kWh over the route',
-  eventSummary: 'Summary: energy (kWh)',
-  eventVehicle: 'Vehicle', eventGreener: 'Greener',
+  eventBarsTitle: 'Energy at the wheels and every loss, kWh over the route',
+  eventSegment: (name, v) => `${name}: ${num(v, 2)} kWh`,
+  eventKwhUnit: (v) => `${num(v, 2)} kWh`,
+  eventSummary: 'Does the car change the answer?',
+  eventVehicle: 'Car', eventGreener: 'Best route',
+  eventKwhHead: (route) => `${route} (kWh)`,
   eventKwh: (kj) => num(kwh(kj), 2),
+  /** `rows`: [{name, best}] per car. */
+  eventCarsVerdict: (rows) => {
+    const by = new Map();
+    for (const r of rows) by.set(r.best, [...(by.get(r.best) || []), r.name]);
+    if (by.size === 1) return `Here every car takes the same route: ${rows[0].best}.`;
+    const list = (ns) => (ns.length > 1 ? `${ns.slice(0, -1).join(', ')} and the ${ns[ns.length - 1]}` : ns[0]);
+    return `Yes: ${[...by].map(([route, ns]) => `${route} for the ${list(ns)}`).join('; ')}.`;
+  },
+  loopPlaying: 'Playing', loopPaused: 'Paused for now', loopHeld: 'Paused',
+  loopPlay: '▶ Play', loopPause: '❚❚ Pause',
+  fullscreen: 'Full screen', exitFullscreen: 'Leave full screen',
+  fullscreenFallback: 'Full screen is not available here: press F11 (or your browser’s full-screen key).',
   slidePos: (at, n) => `${at + 1} / ${n}`,
 };
