@@ -96,9 +96,13 @@ test('"Present this comparison" shows the page\'s own routes and car, in plain w
   assert.match(await slideText(page), /Does the car change the answer\?/);
   assert.match(await slideText(page), /Yes: Through the centre for the BMW i3 \(2014\); Ring road for the Toyota Camry \(2018\)/);
   await shot(page, 'event-05-cars');
-  // no thesis wording in any heading
-  for (let i = 0; i < await total(page); i++) {
-    await page.click('#event-prev').catch(() => {});
+  // no thesis wording in any slide's heading or table of cars
+  const n = await total(page);
+  while (await slideAt(page) > 0) await page.click('#event-prev');
+  for (let i = 0; i < n; i++) {
+    const heads = await page.$$eval('#event-slide h2, #event-slide tbody th', (hs) => hs.map((h) => h.firstChild.textContent));
+    for (const h of heads) assert.doesNotMatch(h, /thesis|variant|HEVT|Section/, h);
+    if (i < n - 1) await page.click('#event-next');
   }
   assert.deepEqual(errors, []);
   // Exit: the page as it was
