@@ -29,26 +29,55 @@ pub fn detect_separator(line: &str) -> Option<char> {
 }
 
 /// Splits a line at `sep` outside double quotes, into `out` (raw cells).
+/// `sep` is ASCII (tab, `;` or `,`); the line is cut by bytes, which is
+/// safe because UTF-8 never uses an ASCII byte inside a multi-byte character.
 pub fn split_cells<'a>(line: &'a str, sep: char, out: &mut Vec<&'a str>) {
+    debug_assert!(sep.is_ascii());
     out.clear();
-    let mut start = 0;
-    let mut quoted = false;
-    for (i, c) in line.char_indices() {
-        if c == '"' {
+    let (s, bytes, mut start, mut quoted) = (sep as u8, line.as_bytes(), 0, false);
+    for (i, &b) in bytes.iter().enumerate() {
+        if b == b'"' {
             quoted = !quoted;
-        } else if c == sep && !quoted {
+        } else if b == s && !quoted {
             out.push(&line[start..i]);
-            start = i + c.len_utf8();
+            start = i + 1;
         }
     }
     out.push(&line[start..]);
 }
 
-/// A cell without surrounding spaces and quotes (`""` inside becomes `"`).
-pub fn unquote(cell: &str) -> String {
-    let c = cell.trim();
+/// The lines of `text` as [`str::lines`] gives them (split at `\n`, a
+/// trailing `\r` removed, no empty last line), found with `memchr`.
+pub fn lines(text: &str) -> impl Iterator<Item = &str> {
+    let mut start = 0;
+    let ends = memchr::memchr_iter(b'\n', text.as_bytes()).map(Some).chain(std::iter::once(None));
+    ends.filter_map(move |end| {
+        let line = match end {
+            Some(e) => &text[start..e],
+            None if start < text.len() => &text[start..],
+            None => return None,
+        };
+        start = end.map_or(text.len(), |e| e + 1);
+        Some(line.strip_suffix('\r').unwrap_or(line))
+    })
+}
+
+/// [`str::trim`], with a fast path for the common cell that starts and
+/// ends with a printable ASCII character (nothing to trim).
+pub fn trim(s: &str) -> &str {
+    match (s.as_bytes().first(), s.as_bytes().last()) {
+        (Some(&a), Some(&b)) if a.is_ascii_graphic() && b.is_ascii_graphic() => s,
+        _ => s.trim(),
+    }
+}
+
+/// A cell without surrounding spaces and quotes (`""` inside becomes `"`);
+/// borrowed unless it had a doubled quote (a number cell never allocates).
+pub fn unquote(cell: &str) -> std::borrow::Cow<'_, str> {
+    let c = trim(cell);
     match c.strip_prefix('"').and_then(|c| c.strip_suffix('"')) {
-        Some(inner) => inner.replace("\"\"", "\"").trim().to_string(),
-        None => c.to_string(),
+        Some(inner) if inner.contains("\"\"") => inner.replace("\"\"", "\"").trim().to_string().into(),
+        Some(inner) => inner.trim().into(),
+        None => c.into(),
     }
 }

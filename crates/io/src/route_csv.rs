@@ -63,11 +63,12 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
     }
     let mut name: Option<String> = None;
     let mut header: Option<(usize, Vec<Col>)> = None;
-    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
+    // The rows' values, `width` per row (the header's columns), and each row's line.
+    let (mut vals, mut lines, mut width) = (Vec::<f64>::new(), Vec::<usize>::new(), 0);
     let mut cells: Vec<&str> = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
+    for (i, raw) in crate::csv::lines(text).enumerate() {
         let line_no = i + 1;
-        let line = raw.trim_start_matches('\u{feff}').trim();
+        let line = crate::csv::trim(raw.strip_prefix('\u{feff}').unwrap_or(raw));
         if line.is_empty() {
             continue;
         }
@@ -93,6 +94,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                         }
                     }
                 }
+                width = cols.len();
                 header = Some((line_no, cols));
             }
             Some((_, cols)) => {
@@ -100,28 +102,27 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                 if cells.len() != cols.len() {
                     return Err(Error::line(file, line_no, format!("expected {} values, found {}", cols.len(), cells.len())));
                 }
-                let mut vals = Vec::with_capacity(cells.len());
                 for (k, c) in cells.iter().enumerate() {
                     if cols[k] == Col::Ignored {
                         vals.push(0.0);
                         continue;
                     }
                     let c = crate::csv::unquote(c);
-                    let v: f64 = c.parse().map_err(|_| Error::line(file, line_no, format!("column {}: expected a number, got `{c}`", k + 1)))?;
+                    let v: f64 = fast_float2::parse(c.as_ref()).map_err(|_| Error::line(file, line_no, format!("column {}: expected a number, got `{c}`", k + 1)))?;
                     if !v.is_finite() {
                         return Err(Error::line(file, line_no, format!("column {}: expected a finite number, got `{c}`", k + 1)));
                     }
                     vals.push(v);
                 }
-                if rows.len() >= MAX_NODES {
+                if lines.len() >= MAX_NODES {
                     return Err(Error::line(file, line_no, format!("more than {MAX_NODES} rows")));
                 }
-                rows.push((line_no, vals));
+                lines.push(line_no);
             }
         }
     }
     let (hline, cols) = header.ok_or_else(|| Error::input(file, "empty file: no header and no rows"))?;
-    if rows.is_empty() {
+    if lines.is_empty() {
         return Err(Error::line(file, hline, "header but no data rows"));
     }
     let find = |pred: &dyn Fn(Col) -> bool| cols.iter().position(|c| pred(*c));
@@ -139,8 +140,8 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
         _ => 1.0,
     };
     let name = name.unwrap_or_else(|| super::route_name_from_file(file, "csv"));
-    let lines: Vec<usize> = rows.iter().map(|r| r.0).collect();
-    let speed_mps: Vec<f64> = rows.iter().map(|r| r.1[speed] * scale(speed)).collect();
+    let col = |c: usize| vals.iter().skip(c).step_by(width);
+    let speed_mps: Vec<f64> = col(speed).map(|v| v * scale(speed)).collect();
     for (k, v) in speed_mps.iter().enumerate() {
         if *v < 0.0 {
             return Err(Error::line(file, lines[k], format!("speed must not be negative, got {v} m/s")));
@@ -148,10 +149,10 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
     }
     match (dist, time) {
         (Some(d), None) => {
-            let x: Vec<f64> = rows.iter().map(|r| r.1[d] * scale(d)).collect();
-            let grades = grade_column(&rows, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
-            let nodes: Vec<Node> = (0..rows.len())
-                .map(|k| Node { distance_m: x[k], speed_mps: speed_mps[k], grade_pct: grades[k], idle_s: idle.map_or(0.0, |i| rows[k].1[i]) })
+            let x: Vec<f64> = col(d).map(|v| v * scale(d)).collect();
+            let grades = grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
+            let nodes: Vec<Node> = (0..lines.len())
+                .map(|k| Node { distance_m: x[k], speed_mps: speed_mps[k], grade_pct: grades[k], idle_s: idle.map_or(0.0, |i| vals[k * width + i]) })
                 .collect();
             let r = Route { name, nodes };
             r.validate(file, Some(&lines))?;
@@ -161,7 +162,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
             if idle.is_some() {
                 return Err(Error::line(file, hline, "a drive cycle (time_s) has no idle column: standing still is rows with speed 0"));
             }
-            let ts: Vec<f64> = rows.iter().map(|r| r.1[t] * scale(t)).collect();
+            let ts: Vec<f64> = col(t).map(|v| v * scale(t)).collect();
             for k in 1..ts.len() {
                 if !(ts[k] > ts[k - 1]) {
                     return Err(Error::line(file, lines[k], format!("time must increase, got {} s after {} s", ts[k], ts[k - 1])));
@@ -172,7 +173,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
             for k in 1..ts.len() {
                 x[k] = x[k - 1] + 0.5 * (speed_mps[k - 1] + speed_mps[k]) * (ts[k] - ts[k - 1]);
             }
-            let grades = grade_column(&rows, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
+            let grades = grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
             Route::from_cycle(name, &ts, &speed_mps, Some(&grades)).map_err(|e| match e {
                 Error::Input { message, .. } => Error::input(file, message),
                 other => other,
@@ -185,16 +186,17 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
 
 /// Grade per row: the grade column, or the elevation change to the next row
 /// over the distance to it (the last row repeats the previous grade).
-fn grade_column(rows: &[(usize, Vec<f64>)], grade: Option<usize>, elev: Option<(usize, f64)>, x: &[f64], file: &str, lines: &[usize]) -> Result<Vec<f64>> {
+fn grade_column(vals: &[f64], width: usize, grade: Option<usize>, elev: Option<(usize, f64)>, x: &[f64], file: &str, lines: &[usize]) -> Result<Vec<f64>> {
+    let n = lines.len();
     if let Some(g) = grade {
-        return Ok(rows.iter().map(|r| r.1[g]).collect());
+        return Ok(vals.iter().skip(g).step_by(width).copied().collect());
     }
     let Some((e, s)) = elev else {
-        return Ok(vec![0.0; rows.len()]);
+        return Ok(vec![0.0; n]);
     };
-    let z: Vec<f64> = rows.iter().map(|r| r.1[e] * s).collect();
-    let mut out = vec![0.0; rows.len()];
-    for k in 0..rows.len().saturating_sub(1) {
+    let z: Vec<f64> = vals.iter().skip(e).step_by(width).map(|v| v * s).collect();
+    let mut out = vec![0.0; n];
+    for k in 0..n.saturating_sub(1) {
         let dx = x[k + 1] - x[k];
         out[k] = if dx > 0.0 { (z[k + 1] - z[k]) / dx * 100.0 } else if z[k + 1] != z[k] {
             return Err(Error::line(file, lines[k + 1], "elevation changes over zero distance"));
@@ -202,8 +204,8 @@ fn grade_column(rows: &[(usize, Vec<f64>)], grade: Option<usize>, elev: Option<(
             0.0
         };
     }
-    if rows.len() >= 2 {
-        out[rows.len() - 1] = out[rows.len() - 2];
+    if n >= 2 {
+        out[n - 1] = out[n - 2];
     }
     Ok(out)
 }

@@ -111,7 +111,7 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
                     Error::line(file, line_no, format!("the header `{}` has a single column; expected columns separated by `,`, `;` or tab, at least time and speed", shown(trimmed)))
                 })?;
                 split_cells(line, sep, &mut cells);
-                let headers: Vec<String> = cells.iter().map(|c| unquote(c)).collect();
+                let headers: Vec<String> = cells.iter().map(|c| unquote(c).into_owned()).collect();
                 slots = assign_columns(file, line_no, &headers, &mut notes, &mut ignored, need)?;
                 header = Some((line_no, sep, headers.len(), headers));
             }
