@@ -197,7 +197,7 @@ fn ranking_follows_the_weight() {
     assert!(rank(&sums, 1.5, Objective::Energy).is_err());
     assert!(rank(&sums, f64::NAN, Objective::Energy).is_err());
     let r = rank(&sums, 0.5, Objective::Ghg).unwrap();
-    assert_eq!(r.iter().map(|x| x.rank).collect::<Vec<_>>(), vec![1, 2, 3]);
+    assert_eq!(r.iter().map(|x| x.rank).collect::<Vec<_>>(), vec![Some(1), Some(2), Some(3)]);
 }
 
 #[test]

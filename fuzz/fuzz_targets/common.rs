@@ -28,13 +28,13 @@ pub fn check_route(route: &Route) {
         finite(&res);
         summaries.push(res.summary);
     }
-    // Ranking the results at any weight: finite scores, ranks 1..n.
+    // Ranking the results at any weight: finite scores, ranks 1..n (the drivable routes).
     for w in [0.0, 0.37, 1.0] {
         let ranked = ecoroute::rank::rank(&summaries, w, ecoroute::rank::Objective::Energy).unwrap();
         assert!(ranked.iter().all(|r| r.score.is_finite()), "rank score not finite");
-        let mut ranks: Vec<usize> = ranked.iter().map(|r| r.rank as usize).collect();
+        let mut ranks: Vec<usize> = ranked.iter().filter_map(|r| r.rank).collect();
         ranks.sort();
-        assert_eq!(ranks.first().copied(), Some(1));
+        assert!(ranks.first().map_or(true, |&k| k == 1), "ranks start at 1");
     }
 }
 

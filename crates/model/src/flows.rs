@@ -3,7 +3,7 @@
 //! mode, and the warnings a route raises. `sim` drives the nodes,
 //! `powertrain` fills these in.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Power at every component during one step, W (sign: in the direction of
 /// propulsion; regeneration is negative). `start_j` is an energy, J.
@@ -170,6 +170,64 @@ impl Warnings {
     }
 }
 
+
+/// Why the model cannot drive a route with a vehicle: the backward model
+/// still meets the route (the warnings say where the real car could not),
+/// but such a route is not a choice the driver has, so the ranking places it
+/// after the drivable ones without a rank (`rank::rank`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotDrivableWhy {
+    /// The battery leaves its usable window: it would run below empty.
+    BatteryEmpty,
+    /// The route asks for more power or torque than the powertrain has, for
+    /// longer than a moment (`NOT_DRIVABLE_SHARE` of its steps).
+    Power,
+}
+
+/// A route the model cannot drive with this vehicle, and where.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NotDrivable {
+    pub why: NotDrivableWhy,
+    /// Where it first happened, m from the start.
+    pub at_m: f64,
+    /// In plain words (metric; the page writes its own in its units).
+    pub reason: String,
+}
+
+/// The share of a route's steps beyond the powertrain's power or torque
+/// from which the route counts as not drivable. A moment beyond (a few
+/// seconds of a hard acceleration, where the real car accelerates a little
+/// slower and still drives the route) is a warning only. Decision: 5 %.
+pub const NOT_DRIVABLE_SHARE: f64 = 0.05;
+
+impl Warnings {
+    /// Whether a route of `steps` steps with these warnings is drivable by a
+    /// `has_engine` vehicle; the reason if not. The battery running below
+    /// empty always makes it not drivable; a demand beyond the motor, the
+    /// battery or the engine only beyond `NOT_DRIVABLE_SHARE` of the steps.
+    pub fn not_drivable(&self, steps: usize, has_engine: bool) -> Option<NotDrivable> {
+        if let Some(w) = self.list.iter().find(|w| w.kind == WarningKind::SocEmpty) {
+            let km = w.first_distance_m / 1000.0;
+            let reason = if has_engine {
+                format!("The battery runs empty {km:.1} km in: the model's hybrid control cannot keep this car's battery charged on this route")
+            } else {
+                format!("The battery runs empty {km:.1} km in: this car cannot drive this route on one charge")
+            };
+            return Some(NotDrivable { why: NotDrivableWhy::BatteryEmpty, at_m: w.first_distance_m, reason });
+        }
+        let power = [WarningKind::MotorTorque, WarningKind::BatteryPower, WarningKind::EngineTorque];
+        let limit = (NOT_DRIVABLE_SHARE * steps as f64).max(1.0);
+        let w = self.list.iter().filter(|w| power.contains(&w.kind) && f64::from(w.steps) > limit).min_by(|a, b| a.first_distance_m.total_cmp(&b.first_distance_m))?;
+        let what = if w.kind == WarningKind::EngineTorque { "more power than the engine can give" } else { "more power than the motor and battery can give" };
+        let share = 100.0 * f64::from(w.steps) / steps.max(1) as f64;
+        Some(NotDrivable {
+            why: NotDrivableWhy::Power,
+            at_m: w.first_distance_m,
+            reason: format!("Needs {what} for {share:.0} % of the route, from {:.1} km in", w.first_distance_m / 1000.0),
+        })
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -12,7 +12,7 @@ use crate::units::*;
 use crate::model::Form;
 use crate::vehicle::{PowertrainKind, Vehicle};
 
-pub use crate::flows::{Flows, State, Warning, WarningKind, Warnings};
+pub use crate::flows::{Flows, NotDrivable, NotDrivableWhy, State, Warning, WarningKind, Warnings};
 
 /// One step of the per-node series (for plots and the diagnosis).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -116,6 +116,11 @@ pub struct Summary {
     pub fuel_share_pct: Option<FuelShare>,
     /// Net tractive propel energy over powertrain input (Eq 4-2), %.
     pub vehicle_efficiency_pct: f64,
+    /// Set when the model cannot drive the route with this vehicle
+    /// (`Warnings::not_drivable`): the ranking then places it last, unranked.
+    /// Absent when drivable, so drivable outputs are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub not_drivable: Option<NotDrivable>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -149,6 +154,8 @@ struct Run {
     engine_speed_time: f64,
     engine_moving_s: f64,
     fuel_by_drive_j: [f64; 4],
+    /// Steps driven (idle and segments).
+    steps: usize,
 }
 
 /// Runs the node loop once from an initial SOC.
@@ -166,6 +173,7 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool, engine: Option<&Eng
         engine_speed_time: 0.0,
         engine_moving_s: 0.0,
         fuel_by_drive_j: [0.0; 4],
+        steps: 0,
     };
     match engine {
         None => for_each_demand(v, route, |d, kin| r.step(v, d, kin, record)),
@@ -285,6 +293,7 @@ impl Run {
     /// `kin` = [start speed, end speed, acceleration, grade %] of the step.
     fn step(&mut self, v: &Vehicle, d: &Demand, kin: [f64; 4], record: bool) {
         let [va, vb, accel, grade] = kin;
+        self.steps += 1;
         let f = match v.kind {
             PowertrainKind::Bev => powertrain::bev::step(v, &mut self.state, d, &mut self.warnings),
             PowertrainKind::Conventional => powertrain::conventional::step(v, &mut self.state, d, &mut self.warnings),
@@ -625,6 +634,7 @@ fn finish(v: &Vehicle, route: &Route, mut r: Run, charge_balanced: Option<bool>)
         time_in_mode,
         fuel_share_pct,
         vehicle_efficiency_pct: if input_j > 0.0 { 100.0 * l.get(Row::Tractive, Case::Propel) / input_j } else { 0.0 },
+        not_drivable: r.warnings.not_drivable(r.steps, v.kind != PowertrainKind::Bev),
     };
     SimResult {
         summary,

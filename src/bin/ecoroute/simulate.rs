@@ -104,13 +104,23 @@ pub(crate) fn cmd_rank(a: &RankArgs) -> Result<(), Failure> {
     if a.json {
         let list: Vec<serde_json::Value> = ranked
             .iter()
-            .map(|r| serde_json::json!({ "route": r.route, "rank": r.rank, "score": r.score, "time_s": r.time_s, "energy_kj": r.energy_kj, "objective_value": r.objective_value, "file": a.routes[r.index] }))
+            .map(|r| {
+                let mut o = serde_json::json!({ "route": r.route, "rank": r.rank, "score": r.score, "time_s": r.time_s, "energy_kj": r.energy_kj, "objective_value": r.objective_value, "file": a.routes[r.index] });
+                // Only for a route the model cannot drive (rank null): drivable routes' objects are unchanged.
+                if let Some(nd) = &summaries[r.index].not_drivable {
+                    o["not_drivable"] = nd.reason.clone().into();
+                }
+                o
+            })
             .collect();
         say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "vehicle": v.id, "model": v.model.describe(), "weight": w, "objective": a.objective, "ranking": list })).expect("serializable"));
     } else {
         say!("{} (weight {w}, objective {}, model: {})", v.name, serde_json::to_value(a.objective).expect("serializable").as_str().unwrap_or(""), v.model.describe());
         for r in &ranked {
-            say!("  {}. {:<28} score {:.4}  time {:.0} s  energy {:.0} kJ", r.rank, r.route, r.score, r.time_s, r.energy_kj);
+            match (r.rank, &summaries[r.index].not_drivable) {
+                (Some(k), _) => say!("  {}. {:<28} score {:.4}  time {:.0} s  energy {:.0} kJ", k, r.route, r.score, r.time_s, r.energy_kj),
+                (None, nd) => say!("  -. {:<28} not drivable: {}", r.route, nd.as_ref().map_or("", |n| n.reason.as_str())),
+            }
             if let Some(note) = unbalanced(&summaries[r.index]) {
                 say!("     {note}");
             }
