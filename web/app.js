@@ -19,7 +19,7 @@ import { DiagnosisView } from './diagnose.js';
 import { specFor, renderVehicle, fillPresets, wireVehicle } from './vehicle-form.js';
 import { inForm } from './rust-copies.js';
 import { renderRoutes, fillBundled, wireRoutes, editor } from './routes-panel.js';
-import { evaluate, rerank, renderResults, renderAnswer } from './results.js';
+import { evaluate, rerank, renderResults, renderAnswer, wireResults, renderPrices } from './results.js';
 import { initLink, persist, persistSoon, copyLink, applyComparison, openFragment } from './link.js';
 import { enterEvent, exitEvent, inEvent, wireEvent } from './event-mode.js';
 
@@ -57,7 +57,12 @@ function recompute() {
 function setView(view, save = true) {
   state.view = view === 'diagnose' ? 'diagnose' : 'compare';
   $('#main').dataset.view = state.view;
-  for (const b of document.querySelectorAll('.tabs [data-view]')) b.setAttribute('aria-pressed', String(b.dataset.view === state.view));
+  $('#main').setAttribute('aria-labelledby', `tab-${state.view}`);
+  for (const b of document.querySelectorAll('.tabs [data-view]')) {
+    const on = b.dataset.view === state.view;
+    b.setAttribute('aria-selected', String(on));
+    b.tabIndex = on ? 0 : -1;
+  }
   renderAnswer();
   if (save) persist();
 }
@@ -67,6 +72,7 @@ function renderAll() {
   $('#weight').value = String(state.weight);
   $('#objective').value = state.objective;
   renderVehicle();
+  renderPrices();
   renderRoutes();
   renderResults();
 }
@@ -74,14 +80,36 @@ function renderAll() {
 initLink({ diagView, renderAll, setView });
 
 function wire() {
-  $('#units').addEventListener('change', (e) => { state.units = e.target.value; renderRoutes(); renderResults(); diagView.render(); if (editor.profile) editor.render(); persist(); });
+  $('#units').addEventListener('change', (e) => { state.units = e.target.value; renderVehicle(); renderPrices(); renderRoutes(); renderResults(); diagView.render(); if (editor.profile) editor.render(); persist(); });
+  wireResults(() => persistSoon());
+  // The charts are drawn at the width they get (their text at its CSS size): drawn again when it changes.
+  let lastWidth = window.innerWidth, resizing = 0;
+  window.addEventListener('resize', () => {
+    if (window.innerWidth === lastWidth) return;
+    lastWidth = window.innerWidth;
+    clearTimeout(resizing);
+    resizing = setTimeout(() => { if (derived.result && !inEvent()) renderResults(); }, 150);
+  });
   const slider = $('#weight');
   slider.addEventListener('input', () => { state.weight = Number(slider.value); if (rerank()) persistSoon(); });
   $('#objective').addEventListener('change', (e) => { state.objective = e.target.value; if (rerank()) persistSoon(); });
   wireRoutes(recompute);
   wireVehicle(recompute);
   $('#share-link').addEventListener('click', copyLink);
-  for (const b of document.querySelectorAll('.tabs [data-view]')) b.addEventListener('click', () => { clearError(); setView(b.dataset.view); });
+  const tabs = [...document.querySelectorAll('.tabs [data-view]')];
+  for (const b of tabs) b.addEventListener('click', () => { clearError(); setView(b.dataset.view); });
+  // The tab list's keys (WAI-ARIA tabs pattern, automatic activation): arrows, Home and End.
+  $('.tabs').addEventListener('keydown', (e) => {
+    const at = tabs.indexOf(document.activeElement);
+    if (at < 0) return;
+    const to = { ArrowRight: at + 1, ArrowLeft: at - 1, Home: 0, End: tabs.length - 1 }[e.key];
+    if (to === undefined) return;
+    e.preventDefault();
+    const b = tabs[(to + tabs.length) % tabs.length];
+    b.focus();
+    clearError();
+    setView(b.dataset.view);
+  });
   wireEvent();
   window.addEventListener('hashchange', () => route());
 }

@@ -24,8 +24,9 @@ function extent(arrays, zero) {
  * Line chart: `{title, xLabel, yLabel, lines: [{name, color, x: [], y: [], step?}], zero?, yTicks?}`.
  * `yTicks` (optional): [{value, label}] for categorical axes (gear, mode).
  */
-export function lineChart({ title, xLabel, yLabel, lines, zero = false, yTicks, height = 180 }) {
-  const W = 640, H = height, L = 56, R = 12, T = 10, B = 34;
+export function lineChart({ title, xLabel, yLabel, lines, zero = false, yTicks, height = 180, width = 640 }) {
+  // `width`: the width the chart is shown at, px, so that its text is drawn at its CSS size (not scaled down on a phone).
+  const W = Math.max(240, width), H = height, L = 56, R = 12, T = 10, B = 34;
   const [x0, x1] = extent(lines.map((l) => l.x), false);
   let [y0, y1] = extent(lines.map((l) => l.y), zero);
   const pad = (y1 - y0) * 0.05;
@@ -81,8 +82,10 @@ function swatch(color) {
 /**
  * Side-by-side stacked bars: `{bars: [{label, segments: [{key, name, value}]}], colors: {key: color}, unit}`.
  */
-export function stackedBars({ title, bars, colors, unit, digits = 0 }) {
-  const W = 900, rowH = 30, L = 170, R = 90, T = 8;
+export function stackedBars({ title, bars, colors, unit, digits = 0, width = 900 }) {
+  // `width` as lineChart's: on a narrow screen the labels get a smaller share, the bars keep their height.
+  const W = Math.max(240, width), rowH = 30, L = Math.min(170, Math.round(W * 0.3)), R = Math.min(90, Math.round(W * 0.22)), T = 8;
+  const cut = Math.max(8, Math.floor(L / 7.5));
   const H = T + bars.length * rowH + 8;
   const max = Math.max(1e-9, ...bars.map((b) => b.segments.reduce((s, g) => s + Math.max(0, g.value), 0)));
   const sx = (v) => (v / max) * (W - L - R);
@@ -90,7 +93,7 @@ export function stackedBars({ title, bars, colors, unit, digits = 0 }) {
   root.append(svg('title', { text: title }));
   bars.forEach((b, i) => {
     const y = T + i * rowH;
-    root.append(svg('text', { x: L - 8, y: y + rowH / 2 + 4, 'text-anchor': 'end', class: 'bar-label', text: b.label.length > 22 ? b.label.slice(0, 21) + '…' : b.label }, svg('title', { text: b.label })));
+    root.append(svg('text', { x: L - 8, y: y + rowH / 2 + 4, 'text-anchor': 'end', class: 'bar-label', text: b.label.length > cut ? b.label.slice(0, cut - 1) + '…' : b.label }, svg('title', { text: b.label })));
     let x = L, total = 0;
     for (const g of b.segments) {
       if (!(g.value > 0)) continue;
@@ -105,4 +108,15 @@ export function stackedBars({ title, bars, colors, unit, digits = 0 }) {
   for (const b of bars) for (const g of b.segments) if (g.value > 0) used.set(g.key, g.name);
   return el('figure', { class: 'chart-box' }, el('figcaption', { text: title }), root,
     legend([...used].map(([k, name]) => ({ name, color: colors[k] || '#888' }))));
+}
+
+/**
+ * Appends to `box` the chart `make(width)` draws, at the width it gets there
+ * (an empty figure measured first; 640 px when `box` is not shown).
+ */
+export function fitted(box, make) {
+  const probe = el('figure', { class: 'chart-box' });
+  box.append(probe);
+  const w = probe.getBoundingClientRect().width;
+  probe.replaceWith(make(w > 0 ? Math.floor(w) : 640));
 }

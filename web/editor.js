@@ -89,9 +89,12 @@ export class Editor {
     const c = this.canvas;
     let drag = null;
     const toData = (ev, dom) => {
-      const r = c.getBoundingClientRect();
-      const px = ((ev.clientX - r.left) / r.width) * W;
-      const py = ((ev.clientY - r.top) / r.height) * H;
+      // Through the SVG's own screen transform, so that the viewBox's
+      // letterboxing (preserveAspectRatio, a max-height on a wide screen)
+      // is accounted for: the pointer is where the stretch ends.
+      const m = c.getScreenCTM();
+      const q = m ? new DOMPoint(ev.clientX, ev.clientY).matrixTransform(m.inverse()) : { x: 0, y: 0 };
+      const px = q.x, py = q.y;
       const x = ((px - L) / (W - L - R)) * dom.maxX;
       const v = (1 - (py - T) / (H - T - B)) * dom.maxV;
       return { x, v };

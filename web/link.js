@@ -19,7 +19,7 @@ export function initLink(deps) { page = deps; }
 
 /** `diag`: what of the diagnosis goes in: 'full' (with calibration/validation trips), 'trip' or 'none'. */
 function stored(diag = 'full') {
-  return { routes: state.routes, vehicle: state.vehicle, weight: state.weight, objective: state.objective, soc: state.soc, chargeBalance: state.chargeBalance, units: state.units, model: state.model,
+  return { routes: state.routes, vehicle: state.vehicle, weight: state.weight, objective: state.objective, soc: state.soc, chargeBalance: state.chargeBalance, units: state.units, model: state.model, price: state.price,
     diagnosis: diag === 'none' ? null : page.diagView.shareable({ extras: diag === 'full' }), view: state.view };
 }
 
@@ -132,6 +132,7 @@ export async function applyComparison(comp, what, source = 'link') {
   for (const r of built.routes) addRoute(r);
   state.vehicle = comp.vehicle;
   state.units = comp.units;
+  state.price = comp.price || null;
   derived.spec = built.vehicle;
   derived.result = res || null;
   derived.ranking = res ? res.ranking : null;

@@ -3,12 +3,12 @@
 // the model (`evaluate`, `rank`); this file converts units and draws.
 
 import { el, clear, $, COLORS } from './dom.js';
-import { T, UNITS, LOSS_NAMES, MODE_WORDS, num, duration, kwh, economy } from './text.js';
+import { T, UNITS, LOSS_NAMES, MODE_WORDS, PRICES, GAL_L, num, duration, kwh, economy } from './text.js';
 import { state, derived } from './state.js';
 import { call } from './engine.js';
 import { HYBRID_MODE } from './model.js';
 import { showError } from './messages.js';
-import { lineChart, stackedBars } from './chart.js';
+import { lineChart, stackedBars, fitted } from './chart.js';
 import { inForm, unbalanced } from './rust-copies.js';
 
 /** The model's evaluate request for `routes` and `vehicle` (a checked spec) with the page's options. */
@@ -44,55 +44,125 @@ export function rerank() {
 }
 
 const dash = '–';
+/** The cost of summary `s` at `price` ({kwh, l}: per kWh from the grid, per litre of fuel): a price times the model's amounts. */
+const cost = (s, price) => (s.powertrain === 'bev' ? 0 : s.fuel_l * price.l) + (s.powertrain === 'conventional' ? 0 : kwh(s.grid_kj) * price.kwh);
 /**
  * The ranking table's figure columns, after Rank and Route (headings in text.js
- * `T.rankingHead`, same order): `k` the cell's data-k, `objective` the model's
- * objective (crates/model/src/rank.rs `Objective`) the column shows, `cell(s, u)` its text for summary `s`.
+ * `T.col`): `k` the cell's data-k, `objective` the model's objective
+ * (crates/model/src/rank.rs `Objective`) the column shows, `more` a column
+ * shown only with “More columns”, `when(spec)` whether the vehicle has it,
+ * `cell(s, u)` its text for summary `s`.
  */
 const COLUMNS = [
+  { k: 'energy', objective: 'energy', cell: (s) => num(kwh(s.energy_kj), 2) },
   { k: 'time', cell: (s) => duration(s.time_s) },
-  { k: 'distance', cell: (s, u) => num(s.distance_m * u.dist.f, 2) },
-  { k: 'energy', objective: 'energy', cell: (s) => num(kwh(s.energy_kj), 3) },
-  { k: 'fuel', cell: (s, u) => (s.powertrain === 'bev' ? dash : num(s[u.fuel.key], 3)) },
-  { k: 'grid', cell: (s) => (s.powertrain === 'conventional' ? dash : num(kwh(s.grid_kj), 3)) },
-  { k: 'soccorr', cell: (s) => (s.powertrain === 'phev' ? num(kwh(s.soc_corrected_fuel_kj), 3) : dash) },
-  { k: 'economy', cell: (s) => economy(s, state.units) },
-  { k: 'wh', cell: (s) => num(state.units === 'us' ? s.wh_per_mi : s.wh_per_km, 1) },
-  { k: 'ghg', objective: 'ghg', cell: (s) => num(s.ghg_g, 0) },
-  { k: 'peu', objective: 'peu', cell: (s) => num(s.peu_kwh, 3) },
+  { k: 'distance', cell: (s, u) => num(s.distance_m * u.dist.f, 1) },
+  { k: 'ghg', objective: 'ghg', cell: (s) => num(s.ghg_g / 1000, 2), title: (s) => T.co2Everyday(s.ghg_g) },
+  { k: 'soc', when: (spec) => spec.powertrain !== 'conventional', cell: (s) => T.socArrive(s.soc_final_pct) },
+  { k: 'cost', cell: (s) => T.money(cost(s, price()), state.units) },
+  { k: 'economy', more: true, cell: (s) => economy(s, state.units) },
+  { k: 'wh', more: true, cell: (s) => (state.units === 'us' ? num(s.wh_per_mi, 0) : num(s.wh_per_km / 10, 1)) },
+  { k: 'fuel', more: true, when: (spec) => spec.powertrain !== 'bev', cell: (s, u) => (s.powertrain === 'bev' ? dash : num(s[u.fuel.key], 3)) },
+  { k: 'grid', more: true, when: (spec) => spec.powertrain !== 'conventional', cell: (s) => (s.powertrain === 'conventional' ? dash : num(kwh(s.grid_kj), 3)) },
+  { k: 'soccorr', more: true, when: (spec) => spec.powertrain === 'phev', cell: (s) => (s.powertrain === 'phev' ? num(kwh(s.soc_corrected_fuel_kj), 3) : dash) },
+  { k: 'peu', objective: 'peu', more: true, cell: (s) => num(s.peu_kwh, 3) },
 ];
-/** The columns before COLUMNS (Rank, Route). */
-const LEAD = 2;
+
+/** The prices the cost column uses: the user's, or the defaults of the units (text.js `PRICES`). */
+export function price() {
+  return state.price || PRICES[state.units];
+}
 
 /** The answer at first sight, above the page: the best route against the runner-up, for this car. */
 export function renderAnswer() {
   const p = $('#answer');
-  const v = derived.ranking && state.view !== 'diagnose' ? call('versus', derived.ranking) : null;
-  p.textContent = v ? T.answer(derived.spec?.name || derived.result?.vehicle || '', v) : '';
-  p.hidden = !v;
+  const show = derived.ranking && state.view !== 'diagnose';
+  const v = show ? call('versus', derived.ranking) : null;
+  const vehicle = derived.spec?.name || derived.result?.vehicle || '';
+  let text = v ? T.answer(vehicle, v) : '';
+  if (!v && show) {
+    // Fewer than two drivable routes: say which one the car can drive, or that it can drive none.
+    const drivable = derived.ranking.filter((r) => r.rank !== null);
+    if (derived.ranking.length > drivable.length) text = drivable.length ? T.onlyDrivable(vehicle, drivable[0].route) : T.noneDrivable(vehicle);
+  }
+  p.textContent = text;
+  p.hidden = !text;
 }
 
+/** Whether the ranking shows every column (“More columns”). */
+let more = false;
+
 export function renderRanking() {
-  const { result, ranking } = derived;
+  const { result, ranking, spec } = derived;
   const u = UNITS[state.units];
   const head = clear($('#ranking-head'));
   const body = clear($('#ranking'));
+  const notes = clear($('#ranking-notes'));
   renderAnswer();
+  const toggle = $('#more-columns');
+  toggle.hidden = !ranking;
   if (!ranking) return;
+  const cols = COLUMNS.filter((c) => !c.when || !spec || c.when(spec));
   const obj = state.objective;
-  const at = COLUMNS.findIndex((c) => c.objective === obj);
-  const hi = at < 0 ? -1 : LEAD + at;
-  head.append(el('tr', {}, T.rankingHead(u).map((c, i) => el('th', { scope: 'col', class: i === hi ? 'objective' : null, text: c }))));
+  const table = $('#ranking-table');
+  table.classList.toggle('all-columns', more);
+  toggle.textContent = more ? T.fewerColumns : T.moreColumns;
+  toggle.setAttribute('aria-expanded', String(more));
+  const cls = (c) => [c.more ? 'more' : null, c.objective && c.objective === obj ? 'objective' : null].filter(Boolean).join(' ') || null;
+  const th = (k, text, c = {}) => el('th', { scope: 'col', class: cls(c), dataset: { k }, title: T.colTitle[k] || null, text });
+  head.append(el('tr', {},
+    th('rank', T.col.rank), th('route', T.col.route),
+    cols.map((c) => th(c.k, T.col[c.k](u, state.units), c)),
+    th('score', T.col.score, { more: true })));
+  const first = ranking[0];
   for (const r of ranking) {
     const s = result.results[r.index].summary;
-    const tr = el('tr', { dataset: { route: r.route, rank: String(r.rank) }, class: r.rank === 1 ? 'best' : null },
+    const nd = s.not_drivable;
+    const line = nd ? T.notDrivable(nd, u) : r === first ? T.theBest : T.vsBest(r);
+    const tr = el('tr', { dataset: { route: r.route, rank: String(r.rank ?? '') }, class: nd ? 'not-drivable' : r.rank === 1 ? 'best' : null },
       el('td', { class: 'rank', text: T.rank(r.rank) }),
-      el('th', { scope: 'row', class: 'name' }, el('span', { class: 'swatch-dot', 'aria-hidden': 'true', dataset: { c: String(r.index % COLORS.length) } }), el('span', { text: r.route })),
-      COLUMNS.map((c) => el('td', { dataset: { k: c.k }, class: c.objective && c.objective === obj ? 'objective' : null, text: c.cell(s, u) })),
-      el('td', { dataset: { k: 'score' }, text: num(r.score, 4) }));
+      el('th', { scope: 'row', class: 'name', dataset: { rank: T.rank(r.rank) } },
+        el('span', { class: 'swatch-dot', 'aria-hidden': 'true', dataset: { c: String(r.index % COLORS.length) } }), el('span', { text: r.route }),
+        el('span', { class: 'vs-best', dataset: { k: nd ? 'not-drivable' : 'vs-best' }, text: line })),
+      cols.map((c) => el('td', { dataset: { k: c.k }, class: cls(c), title: c.title ? c.title(s) : null, text: c.cell(s, u) })),
+      el('td', { dataset: { k: 'score' }, class: 'more', text: num(r.score, 3) }));
     body.append(tr);
   }
+  // Notes by the ranking: routes of very different lengths, and the best route's CO₂ in everyday terms.
+  const ds = result.results.map((x) => x.summary.distance_m);
+  const [lo, hi] = [Math.min(...ds), Math.max(...ds)];
+  if (ranking.length > 1 && lo > 0 && hi / lo > LENGTH_RATIO) notes.append(el('p', { class: 'note', dataset: { k: 'lengths' }, text: T.differentLengths(lo, hi, u) }));
+  const best = ranking.find((r) => r.rank !== null);
+  if (best) notes.append(el('p', { class: 'muted small-text', dataset: { k: 'co2' }, text: T.co2Note(best.route, result.results[best.index].summary.ghg_g) }));
   $('#weight-value').textContent = T.weightValue(state.weight);
+}
+
+/** The routes compared are different trips when the longest is more than this many times the shortest. */
+const LENGTH_RATIO = 1.5;
+
+/** Wires the “More columns” toggle and the price inputs. */
+export function wireResults(changed) {
+  $('#more-columns').addEventListener('click', () => { more = !more; renderRanking(); });
+  const kwhIn = $('#price-kwh'), fuelIn = $('#price-fuel');
+  const read = () => {
+    const a = Number(kwhIn.value), b = Number(fuelIn.value);
+    if (!(a >= 0 && b >= 0) || kwhIn.value === '' || fuelIn.value === '') return;
+    // The fuel price is entered per litre or per gallon (the units) and kept per litre.
+    state.price = { kwh: a, l: state.units === 'us' ? b / GAL_L : b };
+    renderRanking();
+    changed();
+  };
+  kwhIn.addEventListener('change', read);
+  fuelIn.addEventListener('change', read);
+}
+
+/** Shows the prices in the page's units. */
+export function renderPrices() {
+  const p = price();
+  $('#price-kwh').value = String(+p.kwh.toFixed(3));
+  $('#price-fuel').value = String(+(state.units === 'us' ? p.l * GAL_L : p.l).toFixed(3));
+  $('#price-kwh-label').textContent = T.priceKwh(state.units);
+  $('#price-fuel-label').textContent = T.priceFuel(state.units);
 }
 
 /** The bars' colours by balance row. */
@@ -132,20 +202,20 @@ export function renderResults() {
     }
   });
   // breakdown
-  bd.append(stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names) }));
+  fitted(bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width }));
   // plots
   const lines = (key, f = (v) => v) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: res.series.distance_m.map((d) => d * u.dist.f), y: Array.from(res.series[key], f) }));
   const xLabel = T.xDistance(u);
-  plots.append(lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true }));
-  plots.append(lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f) }));
-  plots.append(lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true }));
-  if (spec.powertrain !== 'conventional') plots.append(lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct') }));
+  fitted(plots, (width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true, width }));
+  fitted(plots, (width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f), width }));
+  fitted(plots, (width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
+  if (spec.powertrain !== 'conventional') fitted(plots, (width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
   if (spec.transmission) {
     const n = spec.transmission.gear_ratios.length;
-    plots.append(lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })) }));
+    fitted(plots, (width) => lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })), width }));
   }
   if (spec.powertrain === 'phev') {
-    plots.append(lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
-      yTicks: Object.entries(HYBRID_MODE).map(([name, value]) => ({ value, label: MODE_WORDS.tick[name] })) }));
+    fitted(plots, (width) => lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
+      yTicks: Object.entries(HYBRID_MODE).map(([name, value]) => ({ value, label: MODE_WORDS.tick[name] })), width }));
   }
 }

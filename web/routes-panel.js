@@ -120,7 +120,8 @@ export function renderRoutes() {
       el('div', { class: 'route-main' },
         nameInput,
         el('div', { class: 'muted', text: T.routeFacts(kind, r, u) }),
-        r.notes && r.notes.length ? el('div', { class: 'muted small-text', text: r.notes.join('; ') }) : null),
+        // How the file was read, folded away: it matters when a figure looks wrong.
+        r.notes && r.notes.length ? el('details', { class: 'route-notes muted small-text' }, el('summary', { text: T.howRead }), el('div', { text: r.notes.join('; ') })) : null),
       r.outline && r.outline.length > 1 ? outlineSvg(r.outline, r.name) : null,
       actions);
     list.append(li);

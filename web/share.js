@@ -23,6 +23,9 @@
 //   link has it. A link without it was made before the model had two forms,
 //   when the page ran the thesis' sub-models: it opens in the thesis form,
 //   so that it shows what its sender saw.
+// - `pr`: the user's energy prices for the cost column, `[per kWh, per litre]`
+//   (in € or $ by the units), only when the user set them; without it the
+//   page's defaults (text.js PRICES).
 
 export const PREFIX = 'v1.';
 const MAX_INFLATED = 2 * 1024 * 1024;
@@ -242,13 +245,14 @@ export function toWire(state) {
   };
   if (state.diagnosis) w.dg = packDiagnosis(state.diagnosis);
   if (state.view === 'diagnose') w.vw = 'd';
+  if (state.price) w.pr = [state.price.kwh, state.price.l];
   return w;
 }
 
 /** Validates a wire object; returns the comparison with drawn/bundled routes still to be built. */
 export function fromWire(w) {
   if (!isObj(w)) fail('expected an object');
-  onlyKeys(w, ['r', 'veh', 'w', 'o', 's', 'cb', 'u', 'm', 'dg', 'vw'], 'comparison');
+  onlyKeys(w, ['r', 'veh', 'w', 'o', 's', 'cb', 'u', 'm', 'dg', 'vw', 'pr'], 'comparison');
   if (!Array.isArray(w.r)) fail('routes: expected a list');
   if (w.r.length > MAX_ROUTES) fail(`routes: at most ${MAX_ROUTES}, got ${w.r.length}`);
   const routes = w.r.map((r, i) => {
@@ -305,7 +309,12 @@ export function fromWire(w) {
   if (!['default', 'thesis'].includes(model)) fail('model: expected default or thesis');
   const diagnosis = w.dg === undefined ? null : unpackDiagnosis(w.dg);
   if (w.vw !== undefined && w.vw !== 'd') fail('view: expected d');
-  return { routes, vehicle, weight, objective: w.o, soc, chargeBalance: !!w.cb, units, model, diagnosis, view: w.vw === 'd' ? 'diagnose' : 'compare' };
+  let price = null;
+  if (w.pr !== undefined) {
+    if (!Array.isArray(w.pr) || w.pr.length !== 2) fail('prices: expected [per kWh, per litre]');
+    price = { kwh: numIn(w.pr[0], 'price per kWh', 0, 1000), l: numIn(w.pr[1], 'price per litre', 0, 1000) };
+  }
+  return { routes, vehicle, weight, objective: w.o, soc, chargeBalance: !!w.cb, units, model, diagnosis, view: w.vw === 'd' ? 'diagnose' : 'compare', price };
 }
 
 // ---- bytes ----

@@ -56,15 +56,40 @@ export const count = (v) => v.toLocaleString('en-US');
 /** A file size in MB, one decimal. */
 const mb = (bytes) => (bytes / 1048576).toFixed(1);
 
-/** Fuel economy as the page shows it for summary `s` in `units` ('metric' | 'us'). */
+/**
+ * Energy per distance as the page shows it for summary `s` in `units`
+ * ('metric' | 'us'): in metric L/100 km for fuel, kWh/100 km for a BEV (or a
+ * PHEV that burnt none); mpg and mpgge only in US units.
+ */
 export function economy(s, units) {
+  if (units === 'metric') {
+    if (s.l_per_100km != null) return `${num(s.l_per_100km, 1)} L/100 km`;
+    return `${num(s.wh_per_km / 10, 1)} kWh/100 km`;
+  }
   const parts = [];
-  if (units === 'metric' && s.l_per_100km != null) parts.push(`${num(s.l_per_100km, 1)} L/100 km`);
-  if (units === 'us' && s.mpg != null) parts.push(`${num(s.mpg, 1)} mpg`);
-  if (s.mpgge != null && (s.powertrain !== 'conventional')) parts.push(`${num(s.mpgge, 1)} mpgge`);
-  if (!parts.length && s.mpg != null) parts.push(`${num(s.mpg, 1)} mpg`);
+  if (s.mpg != null) parts.push(`${num(s.mpg, 1)} mpg`);
+  if (s.mpgge != null && s.powertrain !== 'conventional') parts.push(`${num(s.mpgge, 1)} mpgge`);
   return parts.join(' · ') || '–';
 }
+
+/** Litres in a US gallon (the fuel price is kept per litre). */
+export const GAL_L = 3.785411784;
+/**
+ * The prices the cost column starts from, per unit system (the user sets
+ * their own under Weighting): `kwh` per kWh from the grid, `l` per litre of
+ * fuel, in € (metric) or $ (US). Round figures of late-2020s retail prices:
+ * €0.30/kWh and €1.80/L (EU household electricity, petrol); $0.17/kWh and
+ * $3.50/gal (US). Not data of the model: only an everyday scale.
+ */
+export const PRICES = { metric: { kwh: 0.30, l: 1.80 }, us: { kwh: 0.17, l: 3.50 / GAL_L } };
+
+/**
+ * CO₂ in everyday terms: what a young tree takes up in a day. US EPA,
+ * Greenhouse Gas Equivalencies Calculator (its references): an urban tree
+ * seedling grown for 10 years sequesters 0.060 metric ton CO₂, i.e. 60 kg
+ * over 3652.5 days, 16.4 g a day.
+ */
+export const TREE_G_PER_DAY = 60000 / 3652.5;
 
 // ---------------------------------------------------------------- names of the model's rows and modes
 
@@ -100,6 +125,22 @@ export const DIAG_GROUPS = { regime: 'Driving regime', speed: 'Speed', accelerat
 export const DIAG_CHANNELS = { battery: 'battery terminal energy', fuel: 'fuel energy', fuel_and_battery: 'fuel-equivalent energy (fuel + 3 × battery)' };
 
 // ---------------------------------------------------------------- the vehicle form
+
+/**
+ * The vehicle form's fields shown in the other unit system than the spec's
+ * field name has, so that the form is in one system: by path and unit
+ * system, [unit shown, factor from the spec's unit to it]. Constants: 1 lb =
+ * 0.45359237 kg, 1 lbf = 4.4482216152605 N, 1 mph = 1.609344 km/h.
+ */
+const LBF_N = 4.4482216152605, MPH_KMH = 1.609344;
+export const FIELD_UNITS = {
+  'glider.mass_kg': { us: ['lb', 1 / 0.45359237] },
+  'glider.etw_lb': { metric: ['kg', 0.45359237] },
+  'glider.epa_a_lbf': { metric: ['N', LBF_N] },
+  'glider.epa_b_lbf_per_mph': { metric: ['N/(km/h)', LBF_N / MPH_KMH] },
+  'glider.epa_c_lbf_per_mph2': { metric: ['N/(km/h)²', LBF_N / MPH_KMH ** 2] },
+  'driveline.n_per_v_rpm_per_mph': { metric: ['rpm/(km/h)', 1 / MPH_KMH] },
+};
 
 /** The vehicle form's fields (their paths in the spec): label and unit. */
 export const FIELD_TEXT = {
@@ -308,6 +349,7 @@ export const T = {
   presetOption: (p) => `${p.name}`,
   variantOption: (p, v) => `   ${p.name} — variant ${v}`,
   importedOption: 'Imported vehicle',
+  importFirst: 'To compare your own vehicle, choose its JSON file with “Import JSON…” (a file as “Export JSON” writes: start from a preset, export it and edit it). Until then the preset stays selected.',
   imported: (name) => `Imported: ${name}`,
   vehicleDesc: (spec, changed) => `${spec.name} — ${spec.powertrain.toUpperCase()}${changed ? `, ${changed} input${changed > 1 ? 's' : ''} changed from the preset` : ''}.`,
   vehicleTooLarge: (name) => `${name}: a vehicle file is at most 1 MB.`,
@@ -330,12 +372,56 @@ export const T = {
   removeLabel: (name) => `Remove ${name}`,
   outlineLabel: (name) => `Track outline of ${name}`,
   routeGone: 'That route has been removed meanwhile.',
+  howRead: 'How this file was read',
 
   // results
-  rankingHead: (u) => ['Rank', 'Route', 'Time', `Distance (${u.dist.name})`, 'Energy (kWh)', `Fuel (${u.fuel.name})`, 'Grid (kWh)', 'SOC-corrected fuel (kWh)', 'Economy', `Wh/${u.dist.name}`, 'GHG (g)', 'PEU (kWh)', 'Score'],
-  rank: (n) => `#${n}`,
+  /** The ranking's column headings by data-k (crates/model's summary fields they show). */
+  col: {
+    rank: 'Rank', route: 'Route',
+    energy: () => 'Energy (kWh)',
+    time: () => 'Time (min:s)',
+    distance: (u) => `Distance (${u.dist.name})`,
+    ghg: () => 'CO₂ (kg)',
+    soc: () => 'Arrives with',
+    cost: (u, units) => `Cost (${units === 'us' ? '$' : '€'})`,
+    economy: (u, units) => (units === 'us' ? 'Economy (mpg)' : 'Per 100 km'),
+    wh: (u, units) => (units === 'us' ? 'Wh/mi' : 'kWh/100 km'),
+    fuel: (u) => `Fuel (${u.fuel.name})`,
+    grid: () => 'From the grid (kWh)',
+    soccorr: () => 'SOC-corrected fuel (kWh)',
+    peu: () => 'Petroleum (kWh)',
+    score: 'Score (0 = best)',
+  },
+  /** The headings' explanations (their title). */
+  colTitle: {
+    energy: 'The energy the route costs this car: fuel for a combustion car, electricity from the grid for an electric one (a plug-in hybrid: both)',
+    ghg: 'Greenhouse gas, well to wheel (producing the fuel or the electricity, and burning it), in kg of CO₂ equivalent',
+    soc: 'The battery’s state of charge at the end of the route',
+    cost: 'The energy’s cost at the prices set under Weighting',
+    soccorr: 'Fuel plus the fuel that would restore the battery’s charge (thesis Eq 3-81)',
+    peu: 'Petroleum energy used, well to wheel',
+    score: 'How the route ranks: 0 is the best; otherwise its weighted excess over the least energy and the shortest time among the drivable routes, as fractions (weight × energy excess + (1 − weight) × time excess)',
+  },
+  moreColumns: 'More columns', fewerColumns: 'Fewer columns',
+  rank: (n) => (n === null || n === undefined ? '–' : `#${n}`),
+  theBest: 'the best',
+  /** A route against the ranking's first (`Ranked::energy_vs_best_pct`, `time_vs_best_s`). */
+  vsBest: (r) => `${r.energy_vs_best_pct < -0.5 ? '−' : '+'}${num(Math.abs(r.energy_vs_best_pct), 0)} % energy, ${Math.abs(r.time_vs_best_s) < 30 ? 'same time' : `${r.time_vs_best_s > 0 ? '+' : '−'}${num(Math.abs(r.time_vs_best_s) / 60, 0)} min`}`,
+  /** Why the model cannot drive a route (`Summary::not_drivable`), in the page's units. */
+  notDrivable: (nd, u) => (nd.why === 'battery_empty'
+    ? `Not drivable: the battery runs empty ${num(nd.at_m * u.dist.f, 1)} ${u.dist.name} in`
+    : `Not drivable: needs more power than this car has (from ${num(nd.at_m * u.dist.f, 1)} ${u.dist.name} in)`),
+  onlyDrivable: (vehicle, route) => `For the ${vehicle}: only ${route} is drivable; the model cannot drive it on the others (see the ranking).`,
+  noneDrivable: (vehicle) => `For the ${vehicle}: the model cannot drive any of these routes (see the ranking).`,
+  socArrive: (pctv) => `${num(pctv, 0)} %`,
+  money: (v, units) => (units === 'us' ? `$${num(v, 2)}` : `€${num(v, 2)}`),
+  priceKwh: (units) => `Electricity (${units === 'us' ? '$' : '€'}/kWh)`,
+  priceFuel: (units) => `Fuel (${units === 'us' ? '$/gal' : '€/L'})`,
+  co2Everyday: (g) => `≈ what a young tree takes up in ${num(g / TREE_G_PER_DAY, 0)} days`,
+  co2Note: (route, g) => `${route}: ${num(g / 1000, 2)} kg CO₂ ≈ what a young tree takes up in ${num(g / TREE_G_PER_DAY, 0)} days (US EPA: 60 kg in its first 10 years).`,
+  differentLengths: (lo, hi, u) => `These routes differ greatly in length (${num(lo * u.dist.f, 1)} to ${num(hi * u.dist.f, 1)} ${u.dist.name}): they are different trips, not different ways of making one trip, so their energies compare trips, not routes.`,
   weightValue: (w) => `${w.toFixed(2)} — ${w < 0.34 ? 'mostly time' : w > 0.66 ? 'mostly energy' : 'balanced'}`,
-  warning: (w, u) => `: ${w.message}, worst ${num(w.worst, 1)}; first at ${num(w.first_distance_m * u.distShort.f, 0)} ${u.distShort.name} (${num(w.first_time_s, 0)} s), ${w.steps} step${w.steps === 1 ? '' : 's'}.`,
+  warning: (w, u) => `: ${w.message}, at most ${num(w.worst, 1)}; from ${num(w.first_distance_m * u.dist.f, 2)} ${u.dist.name} in (${duration(w.first_time_s)} min), for ${w.steps} step${w.steps === 1 ? '' : 's'} of the route.`,
   noteEnd: (note) => `: ${note}.`,
   addRoutes: 'Add routes to compare.',
   breakdownTitle: 'Energy at the wheels and every loss, kWh (net over the route)',

@@ -3,10 +3,10 @@
 // The model checks every spec (`check_vehicle`); this file only edits it.
 
 import { el, clear, $, download } from './dom.js';
-import { T, FIELD_TEXT } from './text.js';
+import { T, FIELD_TEXT, FIELD_UNITS } from './text.js';
 import { state, derived, MAX_VEHICLE_FILE } from './state.js';
 import { call } from './engine.js';
-import { showError, clearError } from './messages.js';
+import { showError, clearError, showNotice } from './messages.js';
 import { isObj, merge, diff, inForm } from './rust-copies.js';
 
 /** The checked spec of `vehicle` ({preset, overrides} or {custom}); throws with the model's message. */
@@ -80,8 +80,11 @@ function renderVehicleForm() {
   const form = clear($('#vehicle-form'));
   const basic = el('fieldset', {}, el('legend', { text: T.requiredInputs }));
   const adv = el('fieldset', {}, el('legend', { text: T.advancedInputs }));
-  for (const [path, o = {}] of FIELDS) {
-    const [label, unit] = FIELD_TEXT[path];
+  for (let [path, o = {}] of FIELDS) {
+    const [label, specUnit] = FIELD_TEXT[path];
+    // Shown in the page's unit system (text.js FIELD_UNITS), kept in the spec's unit.
+    const [unit, f] = FIELD_UNITS[path]?.[state.units] || [specUnit, 1];
+    o = { ...o, f };
     const top = path.split('.')[0];
     if (path.includes('.') && !(top in spec) && top !== 'regen') continue;
     const id = 'vf-' + path.replace(/\./g, '-');
@@ -89,7 +92,7 @@ function renderVehicleForm() {
     let input;
     if (o.choices) input = el('select', { id, name: path }, o.choices.map((c) => el('option', { value: c, text: c })));
     else input = el('input', { id, name: path, type: o.list ? 'text' : 'number', step: 'any', inputmode: 'decimal', placeholder: o.optional ? T.fieldDefault : '' });
-    input.value = v === undefined ? '' : o.list ? v.join(', ') : String(v);
+    input.value = v === undefined ? '' : o.list ? v.join(', ') : typeof v === 'number' && f !== 1 ? String(+(v * f).toPrecision(6)) : String(v);
     input.addEventListener('change', () => onVehicleField(path, input, o));
     (o.adv ? adv : basic).append(el('label', { for: id, class: 'field' }, el('span', { text: T.fieldLabel(label, unit) }), input));
   }
@@ -105,7 +108,7 @@ function onVehicleField(path, input, o) {
     v = undefined;
   } else if (o.choices) v = raw;
   else if (o.list) v = raw.split(/[,;\s]+/).filter(Boolean).map(Number);
-  else v = Number(raw);
+  else v = Number(raw) / (o.f || 1);
   const next = structuredClone(derived.spec);
   setPath(next, path, v);
   if (isObj(next.regen) && !Object.keys(next.regen).length) delete next.regen;
@@ -166,7 +169,11 @@ export function wireVehicle(onChange) {
   changed = onChange;
   $('#vehicle-select').addEventListener('change', (e) => {
     clearError();
-    if (e.target.value === '__custom') return;
+    if (e.target.value === '__custom') {
+      // Nothing imported yet: say how, and keep the preset.
+      if (!state.vehicle.custom) { e.target.value = state.vehicle.preset; showNotice(T.importFirst); }
+      return;
+    }
     try {
       const vehicle = { preset: e.target.value, overrides: {} };
       derived.spec = specFor(vehicle);
