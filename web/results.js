@@ -61,7 +61,8 @@ const COLUMNS = [
   { k: 'soc', when: (spec) => spec.powertrain !== 'conventional', cell: (s) => T.socArrive(s.soc_final_pct) },
   { k: 'cost', cell: (s) => T.money(cost(s, price()), state.units) },
   { k: 'economy', more: true, cell: (s) => economy(s, state.units) },
-  { k: 'wh', more: true, cell: (s) => (state.units === 'us' ? num(s.wh_per_mi, 0) : num(s.wh_per_km / 10, 1)) },
+  // In metric the economy column is already energy per 100 km.
+  { k: 'wh', more: true, when: () => state.units === 'us', cell: (s) => num(s.wh_per_mi, 0) },
   { k: 'fuel', more: true, when: (spec) => spec.powertrain !== 'bev', cell: (s, u) => (s.powertrain === 'bev' ? dash : num(s[u.fuel.key], 3)) },
   { k: 'grid', more: true, when: (spec) => spec.powertrain !== 'conventional', cell: (s) => (s.powertrain === 'conventional' ? dash : num(kwh(s.grid_kj), 3)) },
   { k: 'soccorr', more: true, when: (spec) => spec.powertrain === 'phev', cell: (s) => (s.powertrain === 'phev' ? num(kwh(s.soc_corrected_fuel_kj), 3) : dash) },
@@ -132,6 +133,7 @@ export function renderRanking() {
   const ds = result.results.map((x) => x.summary.distance_m);
   const [lo, hi] = [Math.min(...ds), Math.max(...ds)];
   if (ranking.length > 1 && lo > 0 && hi / lo > LENGTH_RATIO) notes.append(el('p', { class: 'note', dataset: { k: 'lengths' }, text: T.differentLengths(lo, hi, u) }));
+  if (more) notes.append(el('p', { class: 'muted small-text', dataset: { k: 'score' }, text: T.scoreNote }));
   const best = ranking.find((r) => r.rank !== null);
   if (best) notes.append(el('p', { class: 'muted small-text', dataset: { k: 'co2' }, text: T.co2Note(best.route, result.results[best.index].summary.ghg_g) }));
   $('#weight-value').textContent = T.weightValue(state.weight);

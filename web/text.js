@@ -385,7 +385,7 @@ export const T = {
     soc: () => 'Arrives with',
     cost: (u, units) => `Cost (${units === 'us' ? '$' : '€'})`,
     economy: (u, units) => (units === 'us' ? 'Economy (mpg)' : 'Per 100 km'),
-    wh: (u, units) => (units === 'us' ? 'Wh/mi' : 'kWh/100 km'),
+    wh: () => 'Wh/mi',
     fuel: (u) => `Fuel (${u.fuel.name})`,
     grid: () => 'From the grid (kWh)',
     soccorr: () => 'SOC-corrected fuel (kWh)',
@@ -403,6 +403,7 @@ export const T = {
     score: 'How the route ranks: 0 is the best; otherwise its weighted excess over the least energy and the shortest time among the drivable routes, as fractions (weight × energy excess + (1 − weight) × time excess)',
   },
   moreColumns: 'More columns', fewerColumns: 'Fewer columns',
+  scoreNote: 'Score: how the ranking orders the routes at this weighting. 0 is the best; 0.10 is, e.g., 10 % more energy than the least with the slider at “least energy”, or 10 % more time than the shortest at “fastest”, mixed in between. A route the car cannot drive gets no rank.',
   rank: (n) => (n === null || n === undefined ? '–' : `#${n}`),
   theBest: 'the best',
   /** A route against the ranking's first (`Ranked::energy_vs_best_pct`, `time_vs_best_s`). */

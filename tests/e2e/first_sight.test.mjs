@@ -73,7 +73,7 @@ const layout = (page) => page.evaluate(() => {
   };
 });
 
-for (const [w, h] of [[1366, 768], [390, 844]]) {
+for (const [w, h] of [[1366, 768], [390, 844], [1920, 1080]]) {
   test(`at ${w}×${h} the answer and the ranking's first row are above the fold`, async () => {
     const { ctx, page } = await open(w, h);
     const l = await layout(page);
@@ -107,6 +107,8 @@ test('the ranking shows energy, the gap to the best, time, distance and CO₂; t
   await page.click('[data-testid=more-columns]');
   assert.equal(await page.isVisible('#ranking-head th[data-k=score]'), true);
   assert.match(await page.getAttribute('#ranking-head th[data-k=score]', 'title'), /0 is the best/);
+  assert.match(await page.textContent('[data-testid=ranking-notes]'), /Score: how the ranking orders the routes/);
+  await page.screenshot({ path: path.join(ART, 'first-sight-more-columns.png') });
   r = await rows(page);
   assert.match(r[0].economy, /kWh\/100 km$/, 'metric: energy per 100 km');
   assert.doesNotMatch(await page.textContent('[data-testid=ranking]'), /mpg/, 'no mpgge in metric');
