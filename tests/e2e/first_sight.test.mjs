@@ -212,3 +212,16 @@ test('the price is the user’s, kept in the link; “Imported vehicle” withou
   assert.equal(await page.inputValue('[data-testid=vehicle-select]'), 'camaro-bev', 'the preset stays');
   await ctx.close();
 });
+
+test('a GPX track named by its start time is named after its file; one without times is refused, saying why', async () => {
+  const gpx = fs.readFileSync(path.join(ROOT, 'tests/fixtures/hill_loop.gpx'), 'utf8');
+  const stamped = gpx.replaceAll('<name>Hill loop</name>', '<name>2026-06-01T10:00:00Z</name>');
+  const untimed = gpx.replace(/<time>[^<]*<\/time>/g, '');
+  const { ctx, page } = await open(1366, 900);
+  await page.setInputFiles('[data-testid=route-upload]', [{ name: 'Morning ride.gpx', mimeType: 'application/gpx+xml', buffer: Buffer.from(stamped) }]);
+  await page.waitForSelector('[data-testid=ranking] > [data-route="Morning ride"]');
+  await page.setInputFiles('[data-testid=route-upload]', [{ name: 'untimed.gpx', mimeType: 'application/gpx+xml', buffer: Buffer.from(untimed) }]);
+  await page.waitForFunction(() => /untimed\.gpx/.test(document.querySelector('[data-testid=error]').textContent));
+  assert.match(await page.textContent('[data-testid=error]'), /no <time>.*export the track with timestamps/);
+  await ctx.close();
+});
