@@ -58,7 +58,8 @@ const COLUMNS = [
   { k: 'time', cell: (s) => duration(s.time_s) },
   { k: 'distance', cell: (s, u) => num(s.distance_m * u.dist.f, 1) },
   { k: 'ghg', objective: 'ghg', cell: (s) => num(s.ghg_g / 1000, 2), title: (s) => T.co2Everyday(s.ghg_g) },
-  { k: 'soc', when: (spec) => spec.powertrain !== 'conventional', cell: (s) => T.socArrive(s.soc_final_pct) },
+  // A battery that ran below empty arrives empty (the model's SOC below 0 % is no charge the car has).
+  { k: 'soc', when: (spec) => spec.powertrain !== 'conventional', cell: (s) => (s.not_drivable?.why === 'battery_empty' ? T.socEmpty : T.socArrive(s.soc_final_pct)) },
   { k: 'cost', cell: (s) => T.money(cost(s, price()), state.units) },
   { k: 'economy', more: true, cell: (s) => economy(s, state.units) },
   // In metric the economy column is already energy per 100 km.

@@ -415,6 +415,7 @@ export const T = {
   onlyDrivable: (vehicle, route) => `For the ${vehicle}: only ${route} is drivable; the model cannot drive it on the others (see the ranking).`,
   noneDrivable: (vehicle) => `For the ${vehicle}: the model cannot drive any of these routes (see the ranking).`,
   socArrive: (pctv) => `${num(pctv, 0)} %`,
+  socEmpty: 'empty',
   money: (v, units) => (units === 'us' ? `$${num(v, 2)}` : `€${num(v, 2)}`),
   priceKwh: (units) => `Electricity (${units === 'us' ? '$' : '€'}/kWh)`,
   priceFuel: (units) => `Fuel (${units === 'us' ? '$/gal' : '€/L'})`,

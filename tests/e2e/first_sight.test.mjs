@@ -139,6 +139,7 @@ test('a route the car cannot drive is flagged, last and unranked, never the best
   assert.ok(drivable.length >= 1);
   assert.deepEqual(r.map((x) => x.rank), [...drivable.map((_, i) => `#${i + 1}`), ...r.slice(drivable.length).map(() => '–')]);
   for (const x of r.slice(drivable.length)) assert.match(x.line, /^Not drivable/);
+  if (/battery runs empty/.test(long.line)) assert.equal(long.soc, 'empty', 'no negative arrival charge');
   const answer = await page.textContent('[data-testid=answer]');
   assert.doesNotMatch(answer, /Long motorway/);
   if (drivable.length === 1) assert.match(answer, new RegExp(`only ${drivable[0].route} is drivable`));
