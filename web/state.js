@@ -18,16 +18,17 @@ export const MAX_VEHICLE_FILE = 1048576;
  */
 export const DEFAULT = {
   routes: [{ kind: 'bundled', file: 'centre.csv', name: 'Through the centre' }, { kind: 'bundled', file: 'ring-road.csv', name: 'Ring road' }, { kind: 'bundled', file: 'motorway.csv', name: 'Motorway' }],
-  vehicle: { preset: 'camry-2018', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default',
+  vehicle: { preset: 'camry-2018', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default', price: null,
 };
 /** The cars event mode also compares the presented routes for (a small EV, a midsize petrol car, a plug-in hybrid): the car changes the answer. */
 export const EVENT_PRESETS = ['i3-2014', 'camry-2018', 'volt-2012'];
 
 /**
  * The comparison. Routes carry their nodes; `vehicle` is {preset, overrides} or {custom};
- * `model` the model's form, 'default' or 'thesis' (crates/model/src/model.rs), set on the spec the model runs (`spec_in_form`).
+ * `model` the model's form, 'default' or 'thesis' (crates/model/src/model.rs), set on the spec the model runs (`spec_in_form`);
+ * `price` the user's energy prices for the cost column, {kwh: per kWh, l: per litre} in € or $ by the units, or null (text.js PRICES).
  */
-export const state = { routes: [], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default', view: 'compare' };
+export const state = { routes: [], vehicle: { preset: 'camaro-bev', overrides: {} }, weight: 0.5, objective: 'energy', soc: null, chargeBalance: false, units: 'metric', model: 'default', view: 'compare', price: null };
 
 /**
  * What the model made of `state`: `spec` the effective vehicle spec, without the form (the presets
