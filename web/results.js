@@ -3,7 +3,7 @@
 // the model (`evaluate`, `rank`); this file converts units and draws.
 
 import { el, clear, $, COLORS } from './dom.js';
-import { T, UNITS, LOSS_NAMES, MODE_WORDS, PRICES, GAL_L, num, duration, kwh, economy } from './text.js';
+import { T, UNITS, LOSS_NAMES, MODE_WORDS, PRICES, GAL_L, num, duration, kwh, economy, vehicleName } from './text.js';
 import { state, derived } from './state.js';
 import { call } from './engine.js';
 import { HYBRID_MODE } from './model.js';
@@ -79,7 +79,7 @@ export function renderAnswer() {
   const p = $('#answer');
   const show = derived.ranking && state.view !== 'diagnose';
   const v = show ? call('versus', derived.ranking) : null;
-  const vehicle = derived.spec?.name || derived.result?.vehicle || '';
+  const vehicle = (derived.spec && vehicleName(derived.spec)) || derived.result?.vehicle || '';
   let text = v ? T.answer(vehicle, v) : '';
   if (!v && show) {
     // Fewer than two drivable routes: say which one the car can drive, or that it can drive none.
@@ -139,8 +139,12 @@ export function renderRanking() {
   $('#weight-value').textContent = T.weightValue(state.weight);
 }
 
-/** The routes compared are different trips when the longest is more than this many times the shortest. */
-const LENGTH_RATIO = 1.5;
+/**
+ * The routes compared may be different trips when the longest is more than this many times the
+ * shortest (a detour by the motorway can be two thirds longer than the way through town: the
+ * bundled demo's are 7.4 and 12.3 km, one trip).
+ */
+const LENGTH_RATIO = 2;
 
 /** Wires the “More columns” toggle and the price inputs. */
 export function wireResults(changed) {

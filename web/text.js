@@ -456,7 +456,7 @@ export const T = {
   priceFuel: (units) => `Fuel (${units === 'us' ? '$/gal' : '€/L'})`,
   co2Everyday: (g) => `≈ what a young tree takes up in ${num(g / TREE_G_PER_DAY, 0)} days`,
   co2Note: (route, g) => `${route}: ${num(g / 1000, 2)} kg CO₂ ≈ what a young tree takes up in ${num(g / TREE_G_PER_DAY, 0)} days (US EPA: 60 kg in its first 10 years).`,
-  differentLengths: (lo, hi, u) => `These routes differ greatly in length (${num(lo * u.dist.f, 1)} to ${num(hi * u.dist.f, 1)} ${u.dist.name}): they are different trips, not different ways of making one trip, so their energies compare trips, not routes.`,
+  differentLengths: (lo, hi, u) => `These routes differ greatly in length (${num(lo * u.dist.f, 1)} to ${num(hi * u.dist.f, 1)} ${u.dist.name}): check that they start and end at the same places; if they do not, the ranking compares different trips rather than ways of making one.`,
   weightValue: (w) => `${w.toFixed(2)} — ${w < 0.34 ? 'mostly time' : w > 0.66 ? 'mostly energy' : 'balanced'}`,
   warning: (w, u) => `: ${w.message}, at most ${num(w.worst, 1)}; from ${num(w.first_distance_m * u.dist.f, 2)} ${u.dist.name} in (${duration(w.first_time_s)} min), for ${w.steps} step${w.steps === 1 ? '' : 's'} of the route.`,
   noteEnd: (note) => `: ${note}.`,

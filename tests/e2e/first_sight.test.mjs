@@ -44,6 +44,12 @@ async function open(width, height, hash = '') {
   return { ctx, page };
 }
 
+/** Picks the electric Camaro (the page opens with a petrol car), waiting for its arrival-charge column. */
+async function bev(page) {
+  await page.selectOption('[data-testid=vehicle-select]', 'camaro-bev');
+  await page.waitForSelector('#ranking-head th[data-k=soc]');
+}
+
 const rows = (page) => page.$$eval('[data-testid=ranking] > *', (els) => els.map((e) => ({
   route: e.dataset.route, rank: e.querySelector('.rank').textContent, cls: e.className, line: e.querySelector('.vs-best')?.textContent || '',
   ...Object.fromEntries([...e.querySelectorAll('td[data-k]')].map((td) => [td.dataset.k, td.textContent])),
@@ -94,6 +100,9 @@ for (const [w, h] of [[1366, 768], [390, 844], [1920, 1080]]) {
 
 test('the ranking shows energy, the gap to the best, time, distance and CO₂; the rest behind More columns', async () => {
   const { ctx, page } = await open(1366, 900);
+  // The demo's three ways across one town (7.4 to 12.3 km) are one trip: no note on lengths.
+  assert.doesNotMatch(await page.textContent('[data-testid=ranking-notes]'), /differ greatly in length/);
+  await bev(page);
   const heads = await page.$$eval('#ranking-head th', (ths) => ths.filter((t) => t.offsetParent !== null).map((t) => t.dataset.k));
   assert.deepEqual(heads, ['rank', 'route', 'energy', 'time', 'distance', 'ghg', 'soc', 'cost'], 'the default columns (a BEV: its arrival charge)');
   assert.equal(await page.isVisible('#ranking-head th[data-k=score]'), false, 'no unexplained score by default');
@@ -196,6 +205,7 @@ test('the view tabs are tabs: roles, aria-selected, arrow keys', async () => {
 
 test('the price is the user’s, kept in the link; “Imported vehicle” without a file says what to do', async () => {
   const { ctx, page } = await open(1366, 900);
+  await bev(page);
   const before = (await rows(page))[0].cost;
   await page.fill('[data-testid=price-kwh]', '0.6');
   await page.press('[data-testid=price-kwh]', 'Tab');
