@@ -4,6 +4,7 @@
 pub mod csv;
 pub mod gpx;
 pub mod measured;
+pub mod network;
 pub mod route_csv;
 pub mod route_json;
 pub mod track;

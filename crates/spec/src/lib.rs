@@ -7,6 +7,7 @@
 pub mod error;
 pub mod form;
 pub mod fuel;
+pub mod network;
 pub mod numeric;
 pub mod presets;
 pub mod route;
