@@ -24,11 +24,13 @@ ALLOWED = {
     # The generator describes the car from the spec alone: it cannot use the model.
     "ecoroute-synth": {"ecoroute-spec"},
     "ecoroute-lab": {"ecoroute-model", "ecoroute-io", "ecoroute-diagnosis", "ecoroute-synth"},
+    # Eco-routing on a network: the network type and the model's costs.
+    "ecoroute-routing": {"ecoroute-spec", "ecoroute-model"},
     "ecoroute-wasm-boundary": {"ecoroute-spec"},
     # The page's modules: never the development tools.
     "ecoroute-wasm-route": {"ecoroute-api", "ecoroute-model", "ecoroute-io", "ecoroute-wasm-boundary"},
     "ecoroute-wasm-diagnose": {"ecoroute-api", "ecoroute-model", "ecoroute-io", "ecoroute-wasm-boundary"},
-    "ecoroute": {"ecoroute-spec", "ecoroute-model", "ecoroute-io", "ecoroute-diagnosis", "ecoroute-api", "ecoroute-synth", "ecoroute-lab"},
+    "ecoroute": {"ecoroute-spec", "ecoroute-model", "ecoroute-io", "ecoroute-diagnosis", "ecoroute-api", "ecoroute-synth", "ecoroute-lab", "ecoroute-routing"},
 }
 # Crates whose closure must not reach these (transitively).
 FORBIDDEN_CLOSURE = {
@@ -37,6 +39,7 @@ FORBIDDEN_CLOSURE = {
     "ecoroute-wasm-diagnose": {"ecoroute-lab", "ecoroute-synth"},
     "ecoroute-api": {"ecoroute-lab", "ecoroute-synth"},
     "ecoroute-model": {"ecoroute-io", "ecoroute-diagnosis"},
+    "ecoroute-routing": {"ecoroute-io", "ecoroute-diagnosis"},
 }
 
 
