@@ -50,6 +50,15 @@ impl Objective {
             Objective::Peu => s.peu_kwh,
         }
     }
+    /// The least |best value| a relative excess divides by (1 kJ, 0.1 g,
+    /// 1e-4 kWh), so that routes that return energy still rank.
+    pub fn floor(self) -> f64 {
+        match self {
+            Objective::Energy => 1.0,
+            Objective::Ghg => 0.1,
+            Objective::Peu => 1e-4,
+        }
+    }
     pub fn parse(s: &str) -> Result<Objective> {
         match s {
             "energy" => Ok(Objective::Energy),
@@ -88,11 +97,7 @@ pub fn rank_inputs(summaries: &[RankInput], weight: f64, objective: Objective) -
     }
     let e_best = summaries.iter().map(|s| objective.value(s)).fold(f64::INFINITY, f64::min);
     let t_best = summaries.iter().map(|s| s.time_s).fold(f64::INFINITY, f64::min);
-    let floor = match objective {
-        Objective::Energy => 1.0,
-        Objective::Ghg => 0.1,
-        Objective::Peu => 1e-4,
-    };
+    let floor = objective.floor();
     let mut out: Vec<Ranked> = summaries
         .iter()
         .enumerate()

@@ -4,3 +4,5 @@
 //! Pareto routes, each re-simulated as one route (`plan`).
 
 pub mod graph;
+pub mod cost;
+pub mod plan;

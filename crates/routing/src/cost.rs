@@ -1,0 +1,253 @@
+//! What driving a network costs a vehicle, piece by piece, so that a path's
+//! cost is the sum of its pieces' (docs/routing.md, "Cost model").
+//!
+//! Each edge is driven at its posted speed with its grade. The speed at a
+//! vertex between edge a and edge b (the junction speed) is:
+//! - 0 (a stop) at a vertex tagged `traffic_signals` or `stop`, where a
+//!   road meets or leaves a major road (`network::MAJOR_CLASSES`) from or to
+//!   a minor one, and at a turn of more than [`STOP_TURN_DEG`] (a U-turn);
+//! - at most [`TURN_SPEED_MPS`] at a turn of more than [`SLOW_TURN_DEG`]
+//!   (the heading a arrives with against the heading b leaves with);
+//! - otherwise the lower of the two posted speeds.
+//!
+//! The speed changes at [`ACCEL_MPS2`] and [`DECEL_MPS2`] next to the
+//! vertex, or over the whole half-edge when that is too short. The trip
+//! starts and ends at rest. Cutting every edge at its middle, where the
+//! speed is always the posted one, makes the pieces independent: a start
+//! piece (rest → middle of the first edge), one transition piece per pair
+//! of consecutive edges (middle of a → vertex → middle of b) and an end
+//! piece (middle of the last edge → rest). The route of a path is the
+//! concatenation of its pieces' nodes, exactly.
+
+use ecoroute_model::fuel::{ELECTRICITY_GHG_WTW_G_PER_KWH, ELECTRICITY_PEU_WTW_KWH_PER_KWH};
+use ecoroute_model::model::Form;
+use ecoroute_model::sim::Summary;
+use ecoroute_model::units::{J_PER_KWH, MPS_PER_KPH};
+use ecoroute_model::vehicle::{PowertrainKind, Vehicle};
+use ecoroute_model::{simulate, Node, Result, Route, SimOptions};
+use ecoroute_spec::network::Network;
+
+use crate::graph::{Cost, Graph};
+
+/// Acceleration after a slower vertex, m/s².
+pub const ACCEL_MPS2: f64 = 1.0;
+/// Deceleration before a slower vertex, m/s².
+pub const DECEL_MPS2: f64 = 1.5;
+/// A turn sharper than this is a U-turn: a stop, degrees.
+pub const STOP_TURN_DEG: f64 = 150.0;
+/// A turn sharper than this is taken at [`TURN_SPEED_MPS`] at most, degrees.
+pub const SLOW_TURN_DEG: f64 = 45.0;
+/// The speed of a turn, m/s (20 km/h).
+pub const TURN_SPEED_MPS: f64 = 20.0 * MPS_PER_KPH;
+
+/// The change of heading from a's arrival to b's departure, 0..=180 degrees.
+pub fn turn_deg(net: &Network, a: usize, b: usize) -> f64 {
+    let d = (net.edges[b].heading_start_deg - net.edges[a].heading_end_deg).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// The speed at the vertex between edges a and b (the module's rule), m/s.
+pub fn junction_speed(net: &Network, a: usize, b: usize) -> f64 {
+    let (ea, eb) = (&net.edges[a], &net.edges[b]);
+    let turn = turn_deg(net, a, b);
+    if net.vertices[ea.to].stop || net.is_major(a) != net.is_major(b) || turn > STOP_TURN_DEG {
+        return 0.0;
+    }
+    let v = ea.speed_mps.min(eb.speed_mps);
+    if turn > SLOW_TURN_DEG {
+        v.min(TURN_SPEED_MPS)
+    } else {
+        v
+    }
+}
+
+/// Nodes (distance from the piece's start, speed) of edge e's second half,
+/// from its posted speed at the middle to `j` at its end.
+fn exit_half(net: &Network, e: usize, j: f64, out: &mut Vec<Node>, x0: f64) {
+    let (half, v, g) = (0.5 * net.edges[e].length_m, net.edges[e].speed_mps, net.edges[e].grade_pct);
+    let d = (v * v - j * j) / (2.0 * DECEL_MPS2);
+    push(out, x0, v, g);
+    if d > 1e-9 && d < half - 1e-9 {
+        push(out, x0 + half - d, v, g);
+    }
+    // The vertex takes the next edge's grade; a caller overwrites it.
+    push(out, x0 + half, j, g);
+}
+
+/// Nodes of edge e's first half, from `j` at its start to its posted speed
+/// at the middle (the start node is the caller's).
+fn entry_half(net: &Network, e: usize, j: f64, out: &mut Vec<Node>, x0: f64) {
+    let (half, v, g) = (0.5 * net.edges[e].length_m, net.edges[e].speed_mps, net.edges[e].grade_pct);
+    let d = (v * v - j * j) / (2.0 * ACCEL_MPS2);
+    if d > 1e-9 && d < half - 1e-9 {
+        push(out, x0 + d, v, g);
+    }
+    push(out, x0 + half, v, g);
+}
+
+fn push(out: &mut Vec<Node>, x: f64, v: f64, g: f64) {
+    out.push(Node { distance_m: x, speed_mps: v, grade_pct: g, idle_s: 0.0 });
+}
+
+/// The piece between edges: `None` for the trip's start or end.
+fn piece(net: &Network, a: Option<usize>, b: Option<usize>, out: &mut Vec<Node>) {
+    let x0 = out.last().map_or(0.0, |n| n.distance_m);
+    let j = match (a, b) {
+        (Some(a), Some(b)) => junction_speed(net, a, b),
+        _ => 0.0,
+    };
+    match a {
+        Some(a) => {
+            if !out.is_empty() {
+                out.pop(); // the middle of a, already there
+            }
+            exit_half(net, a, j, out, x0);
+        }
+        None => push(out, x0, 0.0, 0.0),
+    }
+    if let Some(b) = b {
+        out.last_mut().expect("a piece has its first node").grade_pct = net.edges[b].grade_pct;
+        let x = out.last().map_or(0.0, |n| n.distance_m);
+        entry_half(net, b, j, out, x);
+    }
+}
+
+/// The route of a path of edges: its pieces' nodes, concatenated.
+pub fn route_of(net: &Network, edges: &[usize], name: &str) -> Result<Route> {
+    let mut nodes = Vec::with_capacity(edges.len() * 5 + 2);
+    piece(net, None, edges.first().copied(), &mut nodes);
+    for w in edges.windows(2) {
+        piece(net, Some(w[0]), Some(w[1]), &mut nodes);
+    }
+    piece(net, edges.last().copied(), None, &mut nodes);
+    Route::new(name, nodes)
+}
+
+/// The search's cost of a simulated piece: time, and energy, GHG and PEU
+/// linear in the piece's fuel and battery energy so that they add up over
+/// pieces. A BEV's energy is its battery's internal energy through the
+/// charger (E/η, negative where it regenerates); a conventional car's its
+/// fuel; a PHEV's fuel plus the grid energy of the battery it drew (the
+/// default form) or its SOC-corrected fuel (the thesis form), as
+/// `sim::Summary::energy_kj` charges a route that depleted the battery.
+pub fn linear_cost(v: &Vehicle, s: &Summary) -> Cost {
+    let eta = v.battery.as_ref().map_or(1.0, |b| b.charger_efficiency);
+    let (fuel, grid) = match v.kind {
+        PowertrainKind::Conventional => (s.fuel_kj, 0.0),
+        PowertrainKind::Bev => (0.0, s.battery_internal_net_kj / eta),
+        PowertrainKind::Phev if v.model.form == Form::Thesis => (s.fuel_kj + v.k_soc * s.battery_internal_net_kj, 0.0),
+        PowertrainKind::Phev => (s.fuel_kj, s.battery_internal_net_kj / eta),
+    };
+    let fp = v.fuel().map(|f| f.properties());
+    let kwh = 1000.0 / J_PER_KWH;
+    let ghg = fp.map_or(0.0, |p| p.ghg_wtw_g_per_kwh * fuel * kwh) + ELECTRICITY_GHG_WTW_G_PER_KWH * grid * kwh;
+    let peu = fp.map_or(0.0, |p| p.peu_wtw_kwh_per_kwh * fuel * kwh) + ELECTRICITY_PEU_WTW_KWH_PER_KWH * grid * kwh;
+    [s.time_s, fuel + grid, ghg, peu]
+}
+
+/// Every piece of a network simulated for one vehicle: the transitions as
+/// the graph's arcs, and each edge's start and end pieces.
+#[derive(Debug, Clone)]
+pub struct Costs {
+    /// Arcs between edges (states are edge indices); no starts or ends.
+    pub graph: Graph,
+    pub start: Vec<Cost>,
+    pub end: Vec<Cost>,
+}
+
+fn sim_cost(v: &Vehicle, nodes: Vec<Node>) -> Result<Cost> {
+    let opts = SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: false };
+    Ok(linear_cost(v, &simulate(v, &Route::new("piece", nodes)?, &opts)?.summary))
+}
+
+/// Simulates one piece from the vehicle's initial state. A PHEV's piece is
+/// driven after a lead-in of its mode delay (t_delay, at the piece's start
+/// speed: standing or cruising), whose cost alone is then subtracted: a
+/// route begins with t_delay in CD (3.4.4.3), and without the lead-in no
+/// piece, being shorter, could ever leave CD.
+fn piece_cost(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) -> Result<Cost> {
+    let mut nodes = Vec::with_capacity(6);
+    piece(net, a, b, &mut nodes);
+    let delay = v.control.as_ref().map_or(0.0, |c| c.t_delay_s);
+    if v.kind != PowertrainKind::Phev || delay <= 0.0 {
+        return sim_cost(v, nodes);
+    }
+    let u = nodes[0].speed_mps;
+    let lead = u * delay;
+    let warm = if u == 0.0 {
+        vec![Node { distance_m: 0.0, speed_mps: 0.0, grade_pct: nodes[0].grade_pct, idle_s: delay }, nodes[0]]
+    } else {
+        vec![nodes[0], Node { distance_m: lead, ..nodes[0] }]
+    };
+    let mut whole = warm.clone();
+    whole.pop();
+    whole.extend(nodes.iter().map(|n| Node { distance_m: n.distance_m + lead, ..*n }));
+    let (w, p) = (sim_cost(v, warm)?, sim_cost(v, whole)?);
+    Ok([p[0] - w[0], p[1] - w[1], p[2] - w[2], p[3] - w[3]])
+}
+
+impl Costs {
+    /// Simulates every piece of `net` for `v` (each from the vehicle's
+    /// initial SOC, in its first PHEV mode: docs/routing.md).
+    pub fn new(net: &Network, v: &Vehicle) -> Result<Costs> {
+        let out = net.out_edges();
+        let mut arcs = Vec::with_capacity(net.edges.len());
+        let (mut start, mut end) = (Vec::with_capacity(net.edges.len()), Vec::with_capacity(net.edges.len()));
+        for (a, e) in net.edges.iter().enumerate() {
+            let mut list = Vec::with_capacity(out[e.to].len());
+            for &b in &out[e.to] {
+                list.push((b, piece_cost(v, net, Some(a), Some(b))?));
+            }
+            arcs.push(list);
+            start.push(piece_cost(v, net, None, Some(a))?);
+            end.push(piece_cost(v, net, Some(a), None)?);
+        }
+        Ok(Costs { graph: Graph { arcs, starts: Vec::new(), ends: Vec::new() }, start, end })
+    }
+
+    /// The graph from one vertex to another.
+    pub fn between(&self, net: &Network, origin: usize, destination: usize) -> Graph {
+        let mut g = self.graph.clone();
+        g.starts = (0..net.edges.len()).filter(|&e| net.edges[e].from == origin).map(|e| (e, self.start[e])).collect();
+        g.ends = (0..net.edges.len()).filter(|&e| net.edges[e].to == destination).map(|e| (e, self.end[e])).collect();
+        g
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ecoroute_spec::network::{Edge, Vertex};
+
+    fn net(stop: bool, classes: [usize; 2], h: f64) -> Network {
+        let v = |stop| Vertex { lon_deg: 0.0, lat_deg: 0.0, stop };
+        let e = |from, to, class, h0: f64, speed| Edge { from, to, length_m: 200.0, speed_mps: speed, grade_pct: 1.0, class, heading_start_deg: h0, heading_end_deg: h0, geometry: vec![] };
+        Network { name: "t".into(), attribution: String::new(), classes: vec!["residential".into(), "primary".into()], vertices: vec![v(false), v(stop), v(false)], edges: vec![e(0, 1, classes[0], 0.0, 10.0), e(1, 2, classes[1], h, 15.0)] }
+    }
+
+    #[test]
+    fn the_junction_rule() {
+        assert_eq!(junction_speed(&net(false, [0, 0], 10.0), 0, 1), 10.0);
+        assert_eq!(junction_speed(&net(true, [0, 0], 10.0), 0, 1), 0.0);
+        assert_eq!(junction_speed(&net(false, [0, 1], 10.0), 0, 1), 0.0);
+        assert_eq!(junction_speed(&net(false, [1, 1], 90.0), 0, 1), TURN_SPEED_MPS);
+        assert_eq!(junction_speed(&net(false, [1, 1], 180.0), 0, 1), 0.0);
+        assert_eq!(turn_deg(&net(false, [0, 0], 350.0), 0, 1), 10.0);
+    }
+
+    #[test]
+    fn a_path_route_is_its_pieces_and_its_time_their_sum() {
+        let n = net(false, [0, 0], 10.0);
+        let r = route_of(&n, &[0, 1], "p").unwrap();
+        assert_eq!(r.nodes.first().unwrap().speed_mps, 0.0);
+        assert_eq!(r.nodes.last().unwrap().speed_mps, 0.0);
+        assert!((r.total_distance_m() - 400.0).abs() < 1e-9);
+        let v = Vehicle::from_spec(&ecoroute_model::presets::preset("camaro-bev").unwrap()).unwrap();
+        let pieces = [piece_cost(&v, &n, None, Some(0)).unwrap(), piece_cost(&v, &n, Some(0), Some(1)).unwrap(), piece_cost(&v, &n, Some(1), None).unwrap()];
+        let whole = simulate(&v, &r, &SimOptions::default()).unwrap().summary;
+        let t: f64 = pieces.iter().map(|c| c[0]).sum();
+        assert!((t - whole.time_s).abs() < 1e-9, "{t} vs {}", whole.time_s);
+        let e: f64 = pieces.iter().map(|c| c[1]).sum();
+        assert!((e - whole.energy_kj).abs() < 0.01 * whole.energy_kj, "{e} vs {}", whole.energy_kj);
+    }
+}
