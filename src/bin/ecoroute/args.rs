@@ -191,6 +191,39 @@ impl Parse for RankArgs {
 }
 
 #[derive(Default)]
+pub(crate) struct RouteArgs {
+    pub(crate) vehicle: VehicleArgs,
+    pub(crate) network: Option<String>,
+    pub(crate) compass: Option<String>,
+    pub(crate) from: Option<String>,
+    pub(crate) to: Option<String>,
+    pub(crate) weight: Option<f64>,
+    pub(crate) objective: Objective,
+    pub(crate) pareto: bool,
+    pub(crate) max_labels: Option<f64>,
+    pub(crate) json: bool,
+}
+
+impl Parse for RouteArgs {
+    const COMMAND: &'static Command = &ROUTE;
+    fn flag(&mut self, name: &str, p: &mut lexopt::Parser) -> Result<bool, Failure> {
+        match name {
+            "network" => self.network = Some(text(p.value()?)),
+            "compass" => self.compass = Some(text(p.value()?)),
+            "from" => self.from = Some(text(p.value()?)),
+            "to" => self.to = Some(text(p.value()?)),
+            "weight" => self.weight = Some(number("--weight", p.value()?)?),
+            "objective" => self.objective = Objective::parse(&p.value()?.to_string_lossy())?,
+            "pareto" => self.pareto = true,
+            "max-labels" => self.max_labels = Some(number("--max-labels", p.value()?)?),
+            "json" => self.json = true,
+            _ => return self.vehicle.flag(name, p),
+        }
+        Ok(true)
+    }
+}
+
+#[derive(Default)]
 pub(crate) struct DiagnoseArgs {
     pub(crate) vehicle: VehicleArgs,
     pub(crate) measured: Option<String>,
@@ -343,6 +376,7 @@ mod tests {
         takes_its_flags_only::<PresetsArgs>();
         takes_its_flags_only::<SimulateArgs>();
         takes_its_flags_only::<RankArgs>();
+        takes_its_flags_only::<RouteArgs>();
         takes_its_flags_only::<DiagnoseArgs>();
         takes_its_flags_only::<PairArgs>();
         takes_its_flags_only::<SynthArgs>();

@@ -32,6 +32,30 @@ macro_rules! rank_synopsis {
     };
 }
 
+macro_rules! route_synopsis {
+    () => {
+        concat!(
+            "  ecoroute route --network FILE|--compass DIR --from LON,LAT|VERTEX --to LON,LAT|VERTEX\n",
+            "                 --vehicle ID|FILE [--weight W] [--objective energy|ghg|peu] [--pareto]\n",
+            "                 [--max-labels N] [--model thesis|default] [--set KEY=VALUE]... [--json]\n",
+        )
+    };
+}
+
+macro_rules! route_note {
+    () => {
+        concat!(
+            "  route finds, on a road network, the fastest route, the least-energy route\n",
+            "  (or least GHG or PEU, --objective) and the best by --weight (default 0.5),\n",
+            "  each simulated whole with its energy balance beside the search's own\n",
+            "  estimate (docs/routing.md). --network takes the project's network JSON\n",
+            "  (routes/networks/denver.json), --compass a RouteE Compass dataset folder. A\n",
+            "  point LON,LAT snaps to the nearest vertex within 500 m. Map data:\n",
+            "  (c) OpenStreetMap contributors.\n",
+        )
+    };
+}
+
 macro_rules! routes_note {
     () => {
         concat!(
@@ -179,6 +203,9 @@ pub(crate) const USAGE: &str = concat!(
     rank_synopsis!(),
     "\n",
     routes_note!(),
+    route_synopsis!(),
+    "\n",
+    route_note!(),
     diagnose_synopsis!(),
     "\n",
     diagnose_about!(),
@@ -303,6 +330,28 @@ pub(crate) const RANK: Command = Command {
     notes: concat!(routes_note!(), weight_note!(), set_note!(), model_note!()),
 };
 
+pub(crate) const ROUTE: Command = Command {
+    name: "route",
+    summary: "the fastest, least-energy and weighted routes between two points of a road network",
+    synopsis: route_synopsis!(),
+    flags: &[
+        Flag { name: "network", value: "FILE", help: "the road network (ecoroute-network/1 JSON, e.g. routes/networks/denver.json)" },
+        Flag { name: "compass", value: "DIR", help: "a RouteE Compass dataset folder instead of --network" },
+        Flag { name: "from", value: "LON,LAT|VERTEX", help: "the origin: a point (snapped to the nearest vertex) or a vertex id" },
+        Flag { name: "to", value: "LON,LAT|VERTEX", help: "the destination, as --from" },
+        VEHICLE,
+        Flag { name: "weight", value: "W", help: "the weighted route: 0 is the fastest, 1 the least energy (default 0.5)" },
+        Flag { name: "objective", value: "energy|ghg|peu", help: "what energy is: the energy (default), well-to-wheel GHG or petroleum use" },
+        Flag { name: "pareto", value: "", help: "also every route no other beats in both time and energy" },
+        Flag { name: "max-labels", value: "N", help: "the Pareto search's cap on labels (default 2000000)" },
+        MODEL,
+        SET,
+        JSON,
+    ],
+    operands: None,
+    notes: concat!(route_note!(), weight_note!(), set_note!(), model_note!()),
+};
+
 pub(crate) const DIAGNOSE: Command = Command {
     name: "diagnose",
     summary: "where a measured trip and the model disagree, and which unmodelled effect explains it",
@@ -376,4 +425,4 @@ pub(crate) const DIAGNOSE_CHECK: Command = Command {
 
 /// Every subcommand, as `run` dispatches them.
 #[cfg(test)]
-pub(crate) const COMMANDS: [&Command; 7] = [&PRESETS, &SIMULATE, &RANK, &DIAGNOSE, &PAIR, &SYNTH, &DIAGNOSE_CHECK];
+pub(crate) const COMMANDS: [&Command; 8] = [&PRESETS, &SIMULATE, &RANK, &ROUTE, &DIAGNOSE, &PAIR, &SYNTH, &DIAGNOSE_CHECK];

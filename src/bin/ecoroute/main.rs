@@ -44,12 +44,14 @@ mod help;
 mod args;
 mod diagnose;
 mod lab;
+mod route;
 mod simulate;
 
 use args::*;
 use diagnose::*;
 use help::*;
 use lab::*;
+use route::*;
 use simulate::*;
 
 pub(crate) fn main() -> ExitCode {
@@ -105,6 +107,7 @@ pub(crate) fn run() -> Result<(), Failure> {
         "presets" => go(&mut p, cmd_presets),
         "simulate" => go(&mut p, cmd_simulate),
         "rank" => go(&mut p, cmd_rank),
+        "route" => go(&mut p, cmd_route),
         "diagnose" => go(&mut p, cmd_diagnose),
         "pair" => go(&mut p, cmd_pair),
         "diagnose-check" => go(&mut p, cmd_diagnose_check),

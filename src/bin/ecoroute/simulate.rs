@@ -43,6 +43,11 @@ pub(crate) fn cmd_simulate(a: &SimulateArgs) -> Result<(), Failure> {
 /// form, [`Model::describe`]) at the top level, then `balance`, `closure`,
 /// `warnings` (and `trace` with --trace).
 pub(crate) fn to_json(model: &Model, res: &SimResult) -> String {
+    serde_json::to_string_pretty(&to_value(model, res)).expect("serializable")
+}
+
+/// [`to_json`]'s object as a value.
+pub(crate) fn to_value(model: &Model, res: &SimResult) -> serde_json::Value {
     let mut v = serde_json::to_value(&res.summary).expect("serializable");
     let m = v.as_object_mut().expect("summary is an object");
     m.insert("model".into(), model.describe().into());
@@ -52,7 +57,7 @@ pub(crate) fn to_json(model: &Model, res: &SimResult) -> String {
     if !res.trace.is_empty() {
         m.insert("trace".into(), serde_json::to_value(&res.trace).expect("serializable"));
     }
-    serde_json::to_string_pretty(&v).expect("serializable")
+    v
 }
 
 /// Charge balancing that ended without converging (`charge_balanced ==
