@@ -160,18 +160,24 @@ fn sim_cost(v: &Vehicle, nodes: Vec<Node>) -> Result<Cost> {
     Ok(linear_cost(v, &simulate(v, &Route::new("piece", nodes)?, &opts)?.summary))
 }
 
-/// Simulates one piece from the vehicle's initial state. A PHEV's piece is
-/// driven after a lead-in of its mode delay (t_delay, at the piece's start
-/// speed: standing or cruising), whose cost alone is then subtracted: a
-/// route begins with t_delay in CD (3.4.4.3), and without the lead-in no
-/// piece, being shorter, could ever leave CD.
+/// The lead-in before a piece of a car with an engine, s (at least the
+/// PHEV's mode delay).
+pub const LEAD_IN_S: f64 = 10.0;
+
+/// Simulates one piece from the vehicle's initial state. With an engine, the
+/// piece is driven after a lead-in of [`LEAD_IN_S`] (or a PHEV's longer mode
+/// delay t_delay) at the piece's start speed, standing or cruising, whose
+/// cost alone is then subtracted: the lead-in settles what the powertrain
+/// carries from one node to the next (the gear, the throttle of the two
+/// previous nodes, the PHEV's mode timer: a route begins with t_delay in CD,
+/// 3.4.4.3, and without it no piece, being shorter, could leave CD).
 fn piece_cost(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) -> Result<Cost> {
     let mut nodes = Vec::with_capacity(6);
     piece(net, a, b, &mut nodes);
-    let delay = v.control.as_ref().map_or(0.0, |c| c.t_delay_s);
-    if v.kind != PowertrainKind::Phev || delay <= 0.0 {
+    if v.kind == PowertrainKind::Bev {
         return sim_cost(v, nodes);
     }
+    let delay = v.control.as_ref().map_or(0.0, |c| c.t_delay_s).max(LEAD_IN_S);
     let u = nodes[0].speed_mps;
     let lead = u * delay;
     let warm = if u == 0.0 {
