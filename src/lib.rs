@@ -11,6 +11,7 @@
 pub use ecoroute_api as api;
 pub use ecoroute_diagnosis as diagnosis;
 pub use ecoroute_io as io;
+pub use ecoroute_routing as routing;
 pub use ecoroute_model::{balance, components, error, flows, form, fuel, glider, model, numeric, powertrain, presets, profile, rank, route, sim, units, vehicle};
 
 pub use error::{Error, Result};

@@ -2,8 +2,8 @@
 
 use super::*;
 use ecoroute::io::network::{self as netio, CompassFiles};
-use ecoroute_routing::cost::Costs;
-use ecoroute_routing::plan::{plan, Found, Request, MAX_LABELS};
+use ecoroute::routing::cost::Costs;
+use ecoroute::routing::plan::{plan, Found, Request, MAX_LABELS};
 use ecoroute_spec::network::Network;
 
 /// How far a point may be from the nearest vertex, m.
