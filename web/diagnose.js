@@ -431,7 +431,7 @@ export class DiagnosisView {
     if (ties.length) words += D.verdictTies(ties, d.verdict_hint);
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
     return el('div', { class: cls },
-      el('p', { class: 'verdict-line', dataset: { testid: 'verdict' } }, el('span', { class: 'muted', text: D.verdictLead }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: D.dashThen(words) })),
+      el('p', { class: 'verdict-line', dataset: { testid: 'diagnosis-verdict' } }, el('span', { class: 'muted', text: D.verdictLead }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: D.dashThen(words) })),
       (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: D.fittedLead }), D.params(d.verdict_params, paramText)) : null,
       el('p', { class: 'verdict-reason', text: D.why(d.verdict_reason) }),
       this.wayBackLine(d));

@@ -37,7 +37,7 @@ async function open() {
 }
 
 const first = (page) => page.getAttribute('[data-testid=ranking] > :first-child', 'data-route');
-const answer = (page) => page.textContent('[data-testid=answer]');
+const answer = (page) => page.textContent('[data-testid=verdict]');
 /** Waits until the ranking's first row is `route`; returns the answer sentence. */
 async function winnerIs(page, route) {
   await page.waitForFunction((r) => document.querySelector('[data-testid=ranking] > :first-child')?.dataset.route === r, route);

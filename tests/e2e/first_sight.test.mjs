@@ -74,7 +74,7 @@ const layout = (page) => page.evaluate(() => {
   const lastRight = shown[shown.length - 1].getBoundingClientRect().right;
   return {
     inner: { w: window.innerWidth, h: window.innerHeight }, scrollWidth: document.documentElement.scrollWidth,
-    answer: r('[data-testid=answer]'), firstRow: r('[data-testid=ranking] > tr'),
+    answer: r('[data-testid=verdict]'), firstRow: r('[data-testid=ranking] > tr'),
     minText: Math.min(...texts), minBar: Math.min(...bars), wrapRight: wrap.right, energyRight: energy.right, lastRight,
   };
 });
@@ -149,7 +149,7 @@ test('a route the car cannot drive is flagged, last and unranked, never the best
   assert.deepEqual(r.map((x) => x.rank), [...drivable.map((_, i) => `#${i + 1}`), ...r.slice(drivable.length).map(() => '–')]);
   for (const x of r.slice(drivable.length)) assert.match(x.line, /^Not drivable/);
   if (/battery runs empty/.test(long.line)) assert.equal(long.soc, 'empty', 'no negative arrival charge');
-  const answer = await page.textContent('[data-testid=answer]');
+  const answer = await page.textContent('[data-testid=verdict]');
   assert.doesNotMatch(answer, /Long motorway/);
   if (drivable.length === 1) assert.match(answer, new RegExp(`only ${drivable[0].route} is drivable`));
   assert.doesNotMatch(await page.textContent('#warnings'), /Voc|4R/);

@@ -112,7 +112,7 @@ test('the page loads and ranks the default comparison', async () => {
   await shot(page, '01-default');
   // The answer at first sight: the car and its best route against the
   // runner-up, in one sentence above the page's panels.
-  const answer = page.locator('[data-testid=answer]');
+  const answer = page.locator('[data-testid=verdict]');
   assert.match(await answer.textContent(), /^For the .+: (Through the centre|Ring road|Motorway) uses \d+ % (less|more) energy than (Through the centre|Ring road|Motorway) and takes /);
   assert.ok((await answer.boundingBox()).y < 300, 'the answer is at the top of the page');
   await page.click('[data-testid=tab-diagnose]');
@@ -255,7 +255,7 @@ test('the time-versus-energy slider flips a short slow route and a long fast one
   assert.notEqual(fastest, leanest, 'the pair must really flip');
   assert.equal(atTime[0].route, 'Long fast');
   assert.equal(atEnergy[0].route, 'Short slow');
-  assert.match(await page.textContent('[data-testid=answer]'), /: Short slow uses \d+ % less energy than Long fast and takes [\d.]+ min longer\.$/);
+  assert.match(await page.textContent('[data-testid=verdict]'), /: Short slow uses \d+ % less energy than Long fast and takes [\d.]+ min longer\.$/);
   // the objective changes the ranking column live too
   await page.selectOption('[data-testid=objective-select]', 'ghg');
   assert.equal((await rows(page))[0].route, 'Short slow');
@@ -505,7 +505,7 @@ const LEAF_TABLE = path.join(ROOT, 'routes/measured/thesis/leaf-2013-tables-4-1-
 
 const diagDone = (page) => page.waitForSelector('[data-testid=diagnosis][data-state=done]');
 const percent = (t) => Number(t.replace(/[−–]/g, '-').replace(/[^0-9.+-]/g, ''));
-const verdictName = (page) => page.textContent('[data-testid=verdict] .verdict-name');
+const verdictName = (page) => page.textContent('[data-testid=diagnosis-verdict] .verdict-name');
 /** Every `magnitude ± uncertainty W…` shown in the candidates table, as numbers. */
 const wattMagnitudes = async (page) => [...(await page.textContent('[data-testid=candidates]')).matchAll(/(-?[\d,]+(?:\.\d+)?) ± [\d,.]+ W\b/g)].map((m) => number(m[1]));
 
@@ -554,7 +554,7 @@ test('diagnose a measured trip: the verdict, the gap closed, where and the candi
   await diagnoseUpload(page, 'i3-2014', TRIP, CALIB);
   assert.equal(await errorText(page), '');
   const tripVerdict = await verdictName(page);
-  const verdictText = await page.textContent('[data-testid=verdict]');
+  const verdictText = await page.textContent('[data-testid=diagnosis-verdict]');
   t.diagnostic(verdictText);
   const gapBefore = percent(await page.textContent('[data-testid=gap-before]'));
   const gapAfter = percent(await page.textContent('[data-testid=gap-after]'));
@@ -641,7 +641,7 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   await diagnoseUpload(page, 'i3-2014', TORQUE_TRIP, TORQUE_CALIB);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
   t.diagnostic(fitted);
   const w = fittedWatts(fitted);
   assert.ok(Math.abs(w - 2500) <= 0.05 * 2500, `${w} W behind the shaft (2500 W injected)`);
@@ -691,7 +691,7 @@ test("a PHEV's fuel and battery are diagnosed as fuel-equivalent energy, by hybr
   await diagnoseUpload(page, 'camaro-phev', PHEV_TRIP);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const w = fittedWatts(await page.textContent('[data-testid=verdict-fitted]'));
+  const w = fittedWatts(await page.textContent('[data-testid=diagnosis-verdict-fitted]'));
   // The CLI fits 1,989 W on this file (2,000 W put in).
   assert.ok(Math.abs(w - 2000) <= 0.1 * 2000, `${w} W (2000 W put in)`);
   assert.match(await page.textContent('#diagnosis'), /fuel-equivalent energy \(fuel \+ 3 × battery\)/);
@@ -703,7 +703,7 @@ test("a PHEV's fuel and battery are diagnosed as fuel-equivalent energy, by hybr
   t.diagnostic(`PHEV link: ${link.length} characters`);
   await ctx0.close();
   const { ctx, fresh } = await diagnosisFromLink(link, 'accessory_power');
-  const w2 = fittedWatts(await fresh.textContent('[data-testid=verdict-fitted]'));
+  const w2 = fittedWatts(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'));
   assert.ok(Math.abs(w2 - w) <= 0.05 * w, `${w2} W from the link, ${w} W from the file`);
   await ctx.close();
 });
@@ -715,7 +715,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   await diagnoseUpload(page, 'camry-2018', RPM_TRIP, RPM_CALIB);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
   t.diagnostic(fitted);
   const w = fittedWatts(fitted);
   // The CLI fits 2,745 W on these two files (2,855 W with the column cut off).
@@ -731,7 +731,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   // a fresh page from the link: the 1 Hz copy keeps the engine speed
   const { ctx, fresh } = await diagnosisFromLink(link, 'accessory_power');
   assert.match(await fresh.textContent('.diag-notes'), usedNote);
-  const w2 = fittedWatts(await fresh.textContent('[data-testid=verdict-fitted]'));
+  const w2 = fittedWatts(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'));
   assert.ok(Math.abs(w2 - w) <= 0.03 * w, `${w2} W from the link, ${w} W from the files`);
   await ctx.close();
 });
@@ -749,14 +749,14 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   await shot(page, '16-diagnosis-tie');
   assert.ok(tied.length >= 1, 'a candidate is marked as a tie');
   assert.match(reason, /hard to tell apart/);
-  assert.match(await page.textContent('[data-testid=verdict]'), /cannot tell it apart from/);
+  assert.match(await page.textContent('[data-testid=diagnosis-verdict]'), /cannot tell it apart from/);
   for (const e of tied) assert.ok(reason.includes(e), `the tie ${e} is named in the reason`);
   // the injected tyres are either the verdict or marked as its tie
   assert.ok(verdict === 'rolling_resistance' || tied.includes('rolling_resistance'), `verdict ${verdict}, ties ${tied.join(', ')}`);
   // a headwind among them: the verdict says which trip would tell them apart
   const named = [verdict, ...tied];
   const windAndCar = named.includes('headwind') && (named.includes('rolling_resistance') || named.includes('aero_drag'));
-  assert.equal(/driven the other way/.test(await page.textContent('[data-testid=verdict]')), windAndCar, `named ${named.join(', ')}`);
+  assert.equal(/driven the other way/.test(await page.textContent('[data-testid=diagnosis-verdict]')), windAndCar, `named ${named.join(', ')}`);
   // the same log as the trip to validate on: the tyres carry over, and with
   // a headwind named the way back is also tried with it turned round
   await page.setInputFiles('[data-testid=validate-upload]', STEADY_TYRES);
@@ -781,7 +781,7 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   assert.match(oab, /^Out and back: Fitted together as one road out and back/);
   assert.match(oab, /trips say rolling_resistance 1\.[234]\d* ± /, oab);
   // and the verdict says so next to the one trip's
-  const line = await page.textContent('[data-testid=verdict-way-back]');
+  const line = await page.textContent('[data-testid=diagnosis-verdict-way-back]');
   assert.match(line, /^With the way back: rolling_resistance \(rolling_resistance 1\.\d+ ± [\d.]+ × c_rr\) — the two trips (agree|together name)/, line);
   assert.equal(/agree/.test(line), verdict === 'rolling_resistance', line);
   await page.locator('[data-testid=validation-out-and-back]').scrollIntoViewIfNeeded();
@@ -817,7 +817,7 @@ test('the diagnosis share link opens in a fresh page with the same verdict, and 
   assert.equal(await page.inputValue('[data-testid=vehicle-select]'), 'i3-2014');
   assert.match(await page.textContent('[data-testid=diagnosis]'), /from the 1 Hz copy in the link/);
   const linkVerdict = await verdictName(page);
-  t.diagnostic(`from the upload: ${tripVerdict}; from the 1 Hz copy in the link: ${await page.textContent('[data-testid=verdict]')}`);
+  t.diagnostic(`from the upload: ${tripVerdict}; from the 1 Hz copy in the link: ${await page.textContent('[data-testid=diagnosis-verdict]')}`);
   assert.equal(await errorText(page), '');
   // sharing it again gives the same link (the compact copy is kept as it came)
   assert.equal(await shareUrl(page), tripLink);
@@ -1006,7 +1006,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   await diagnoseUpload(page, 'i3-2014', TRIP, [CALIB, CALIB_TOWN, TORQUE_CALIB]);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
   const cal = await page.textContent('[data-testid=calibration]');
   await page.waitForFunction(() => /fitted constants/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
   const info = await page.textContent('[data-testid=diag-link-info]');
@@ -1018,7 +1018,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   // A fresh page: the same calibration and verdict, without the calibration trip.
   const { ctx: ctx2, fresh } = await diagnosisFromLink(url, 'accessory_power');
   assert.equal(await fresh.textContent('[data-testid=calibration]'), cal, 'the calibration as the sender saw it');
-  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted, 'the same fit (the fixture is 1 Hz already)');
+  assert.equal(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'), fitted, 'the same fit (the fixture is 1 Hz already)');
   assert.match(await fresh.textContent('#diag-calibrate-name'), /i3-hwfet-calibration\.csv \+ .*\(its fitted constants only, from the link: upload the trip to add trips to it or to calibrate another vehicle\)/);
   assert.equal(await fresh.locator('[data-testid=calibrate-add]').count(), 0, 'no trip to add to');
   await shot(fresh, '23-diagnosis-calibration-constants-from-link');
@@ -1029,7 +1029,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   await fresh.selectOption('[data-testid=vehicle-select]', 'i3-2014');
   await diagDone(fresh);
   assert.equal(await verdictName(fresh), 'accessory_power');
-  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted);
+  assert.equal(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'), fitted);
   // Sharing again from the fresh page keeps the constants.
   const again = await shareUrl(fresh);
   const { ctx: ctx3, fresh: third } = await diagnosisFromLink(again, 'accessory_power');
@@ -1284,9 +1284,9 @@ test('without Web Workers the diagnosis runs in the page, and a trap there resta
   await page.waitForFunction(() => /restarted/.test(document.querySelector('[data-testid=error]').textContent));
   await page.click('[data-testid=error] button');
   // The re-created module diagnoses again (the old result's verdict is marked, so the new one is told from it).
-  await page.$eval('#diagnosis [data-testid=verdict]', (v) => v.setAttribute('data-stale', '1'));
+  await page.$eval('#diagnosis [data-testid=diagnosis-verdict]', (v) => v.setAttribute('data-stale', '1'));
   await page.setInputFiles('[data-testid=measured-upload]', TRIP);
-  await page.waitForSelector('[data-testid=diagnosis][data-state=done] [data-testid=verdict]:not([data-stale])');
+  await page.waitForSelector('[data-testid=diagnosis][data-state=done] [data-testid=diagnosis-verdict]:not([data-stale])');
   assert.equal(await verdictName(page), 'accessory_power');
   assert.equal(await errorText(page), '');
   await ctx.close();
