@@ -29,7 +29,7 @@ ALLOWED = {
     "ecoroute-wasm-boundary": {"ecoroute-spec"},
     # The page's modules: never the development tools.
     "ecoroute-wasm-route": {"ecoroute-api", "ecoroute-model", "ecoroute-io", "ecoroute-wasm-boundary"},
-    "ecoroute-wasm-diagnose": {"ecoroute-api", "ecoroute-model", "ecoroute-io", "ecoroute-wasm-boundary"},
+    "ecoroute-wasm-diagnose": {"ecoroute-api", "ecoroute-model", "ecoroute-io", "ecoroute-routing", "ecoroute-spec", "ecoroute-wasm-boundary"},
     "ecoroute": {"ecoroute-spec", "ecoroute-model", "ecoroute-io", "ecoroute-diagnosis", "ecoroute-api", "ecoroute-synth", "ecoroute-lab", "ecoroute-routing"},
 }
 # Crates whose closure must not reach these (transitively).

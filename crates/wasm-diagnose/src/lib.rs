@@ -7,6 +7,9 @@ use wasm_bindgen::prelude::*;
 
 use ecoroute_api as api;
 use ecoroute_wasm_boundary::{err, from_json, to_json};
+use ecoroute_routing::cost::Costs;
+use ecoroute_routing::plan::{plan, Found, Request, MAX_LABELS};
+use ecoroute_spec::network::Network;
 
 #[wasm_bindgen(start)]
 pub fn start() {
@@ -88,6 +91,124 @@ pub fn join_trips(names: &str, sizes: &[u32], data: &[u8]) -> Result<String, JsE
 pub fn compact_trip_csv(compact: &str) -> Result<String, JsError> {
     let c: api::CompactTrip = from_json("shared trip", compact)?;
     c.to_csv().map_err(err)
+}
+
+/// The request of `route_plan`: a vehicle spec (as the page runs it), two
+/// vertices of the network, the weight slider, the objective, the model form
+/// ("default" or "thesis", applied to the spec) and whether to add the
+/// Pareto set.
+#[derive(serde::Deserialize)]
+struct PlanRequest {
+    vehicle: ecoroute_model::VehicleSpec,
+    from: usize,
+    to: usize,
+    #[serde(default = "half")]
+    weight: f64,
+    #[serde(default)]
+    objective: ecoroute_model::rank::Objective,
+    #[serde(default)]
+    form: Option<String>,
+    #[serde(default)]
+    pareto: bool,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+/// A found path's drawing: each edge's geometry between its vertices, [lon, lat].
+fn path_coordinates(net: &Network, f: &Found) -> Vec<[f64; 2]> {
+    let v0 = &net.vertices[f.vertices[0]];
+    let mut out = vec![[v0.lon_deg, v0.lat_deg]];
+    for e in &f.edges {
+        let e = &net.edges[*e];
+        out.extend(e.geometry.iter().copied());
+        out.push([net.vertices[e.to].lon_deg, net.vertices[e.to].lat_deg]);
+    }
+    out
+}
+
+fn found_json(net: &Network, name: String, f: &Found) -> serde_json::Value {
+    let s = &f.result.summary;
+    let route = ecoroute_routing::cost::route_of(net, &f.edges, &name).expect("a found path is a route");
+    serde_json::json!({
+        "name": name,
+        "kind": f.kind,
+        "nodes": route.nodes,
+        "vertices": f.vertices,
+        "edges": f.edges,
+        "coordinates": path_coordinates(net, f),
+        "time_s": s.time_s,
+        "distance_m": s.distance_m,
+        "energy_kj": s.energy_kj,
+        "estimate_kj": f.estimate[1],
+        "estimate_time_s": f.estimate[0],
+        "delta_pct": f.energy_delta_pct(),
+    })
+}
+
+/// Eco-routing on a road network (`ecoroute_routing::plan`, docs/routing.md):
+/// `network` is the text of a network file (routes/networks/denver.json),
+/// `request` a `PlanRequest`. The answer's `routes` are the fastest, the
+/// least of the objective and the weighted route (then the Pareto set when
+/// asked), each with its nodes (a route as the comparison takes it), its
+/// vertices and drawing coordinates, its simulated time, distance and
+/// energy, the search's estimate and their difference Δ %.
+#[wasm_bindgen]
+pub fn route_plan(network: &str, request: &str) -> Result<String, JsError> {
+    let r: PlanRequest = from_json("route_plan", request)?;
+    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
+    let spec = match r.form.as_deref() {
+        None => r.vehicle,
+        Some(form) => {
+            let f = ecoroute_model::form::Form::parse(form).ok_or_else(|| JsError::new(&format!("model form: `{form}` is not a form; expected `thesis` or `default`")))?;
+            r.vehicle.with_form(f)
+        }
+    };
+    let v = ecoroute_model::Vehicle::from_spec(&spec).map_err(err)?;
+    let costs = Costs::new(&net, &v).map_err(err)?;
+    let req = Request { origin: r.from, destination: r.to, weight: r.weight, objective: r.objective, pareto: r.pareto, max_labels: MAX_LABELS };
+    let p = plan(&net, &costs, &v, &req).map_err(err)?;
+    let mut routes = vec![
+        found_json(&net, "Fastest".into(), &p.fastest),
+        found_json(&net, "Least energy".into(), &p.least),
+        found_json(&net, format!("Best at {:.2}", r.weight), &p.weighted),
+    ];
+    routes.extend(p.pareto.iter().enumerate().map(|(i, f)| found_json(&net, format!("Pareto {}", i + 1), f)));
+    let objective = serde_json::to_value(r.objective).unwrap_or_default();
+    to_json(&serde_json::json!({
+        "network": net.name,
+        "attribution": net.attribution,
+        "from": r.from,
+        "to": r.to,
+        "weight": r.weight,
+        "objective": objective,
+        "routes": routes,
+    }))
+}
+
+/// The drawing of a network: its vertices [lon, lat], its edges as
+/// `{a, b, line}`, the polyline [[lon, lat], …] from vertex a to vertex b
+/// through the edge's geometry (the two directions of a road once), its name
+/// and the attribution to show wherever it is drawn.
+#[wasm_bindgen]
+pub fn network_outline(network: &str) -> Result<String, JsError> {
+    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
+    let mut seen = std::collections::HashSet::new();
+    let mut edges = Vec::new();
+    for e in &net.edges {
+        let key = (e.from.min(e.to), e.from.max(e.to), e.geometry.len());
+        if !seen.insert(key) {
+            continue;
+        }
+        let (a, b) = (&net.vertices[e.from], &net.vertices[e.to]);
+        let mut line = vec![[a.lon_deg, a.lat_deg]];
+        line.extend(e.geometry.iter().copied());
+        line.push([b.lon_deg, b.lat_deg]);
+        edges.push(serde_json::json!({ "a": e.from, "b": e.to, "line": line }));
+    }
+    let vertices: Vec<[f64; 2]> = net.vertices.iter().map(|v| [v.lon_deg, v.lat_deg]).collect();
+    to_json(&serde_json::json!({ "name": net.name, "attribution": net.attribution, "vertices": vertices, "edges": edges }))
 }
 
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests

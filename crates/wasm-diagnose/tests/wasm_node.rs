@@ -48,3 +48,29 @@ fn bad_input_is_an_exception_with_a_message() {
     let e = message(wasm::diagnose("{", b"", None, None).unwrap_err());
     assert!(e.starts_with("diagnose:"), "{e}");
 }
+
+const DENVER: &str = include_str!("../../../routes/networks/denver.json");
+const BEV: &str = include_str!("../../../presets/camaro-bev.json");
+
+#[wasm_bindgen_test]
+fn a_plan_on_the_network_comes_back_with_routes_to_compare() {
+    let spec: Value = serde_json::from_str(BEV).unwrap();
+    let req = serde_json::json!({ "vehicle": spec, "from": 10, "to": 400, "weight": 0.5, "objective": "energy", "form": "default" }).to_string();
+    let out: Value = serde_json::from_str(&wasm::route_plan(DENVER, &req).unwrap()).unwrap();
+    let routes = out["routes"].as_array().unwrap();
+    assert_eq!(routes.len(), 3, "{out}");
+    assert_eq!(routes[0]["name"], "Fastest");
+    assert_eq!(routes[2]["name"], "Best at 0.50");
+    for r in routes {
+        assert!(r["nodes"].as_array().unwrap().len() > 2, "{r}");
+        assert!(r["coordinates"].as_array().unwrap().len() >= 2, "{r}");
+        assert!(r["energy_kj"].as_f64().unwrap().is_finite() && r["delta_pct"].as_f64().unwrap().abs() < 1.0, "{r}");
+    }
+    assert!(routes[0]["time_s"].as_f64().unwrap() <= routes[1]["time_s"].as_f64().unwrap() + 1e-6);
+    assert!(out["attribution"].as_str().unwrap().contains("OpenStreetMap contributors"));
+    let o: Value = serde_json::from_str(&wasm::network_outline(DENVER).unwrap()).unwrap();
+    assert_eq!(o["vertices"].as_array().unwrap().len(), 482);
+    assert!(o["edges"].as_array().unwrap().len() > 400);
+    let e = message(wasm::route_plan(DENVER, &serde_json::json!({ "vehicle": serde_json::from_str::<Value>(BEV).unwrap(), "from": 3, "to": 3 }).to_string()).unwrap_err());
+    assert!(e.contains("same vertex"), "{e}");
+}
