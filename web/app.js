@@ -7,6 +7,7 @@
 //   results.js       ranking, breakdown, plots  link.js          share link and storage
 //   event-mode.js    the slides                 text.js          every display text and number format
 //   diagnose.js      the diagnosis view         model.js         the wasm boundary
+//   map.js           the routes panel's map (route_plan on the Denver network)
 
 import { $ } from './dom.js';
 import { T, UNITS } from './text.js';
@@ -17,6 +18,7 @@ import { PREFIX } from './share.js';
 import { DiagnosisView } from './diagnose.js';
 import { specFor, renderVehicle, fillPresets, wireVehicle } from './vehicle-form.js';
 import { renderRoutes, fillBundled, wireRoutes, editor } from './routes-panel.js';
+import { wireMap } from './map.js';
 import { evaluate, rerank, renderResults, renderAnswer, wireResults, renderPrices } from './results.js';
 import { initLink, persist, persistSoon, copyLink, applyComparison, openFragment } from './link.js';
 import { enterEvent, exitEvent, inEvent, wireEvent } from './event-mode.js';
@@ -92,6 +94,7 @@ function wire() {
   slider.addEventListener('input', () => { state.weight = Number(slider.value); if (rerank()) persistSoon(); });
   $('#objective').addEventListener('change', (e) => { state.objective = e.target.value; if (rerank()) persistSoon(); });
   wireRoutes(recompute);
+  wireMap();
   wireVehicle(recompute);
   $('#share-link').addEventListener('click', copyLink);
   const tabs = [...document.querySelectorAll('.tabs [data-view]')];

@@ -66,7 +66,7 @@ function linkFor(frag) { return location.origin + location.pathname + '#' + frag
 
 /** Simplifies uploaded routes (every k-th node plus stops) until the link fits; tells the user. */
 async function fitLink(len0, level) {
-  const ups = state.routes.filter((r) => r.kind === 'uploaded').sort((a, b) => b.nodes.length - a.nodes.length);
+  const ups = state.routes.filter((r) => r.kind === 'uploaded' || r.kind === 'map').sort((a, b) => b.nodes.length - a.nodes.length);
   if (!ups.length) {
     showNotice(T.cannotSimplify(len0));
     return null;

@@ -128,5 +128,9 @@ export function wrapOnDemand(m) {
     parse_gpx: (file, text) => J(m.parse_gpx(file, text)),
     route_format: (file, text) => m.route_format(file, text.trimStart().slice(0, 256)),
     parse_route_bytes: (file, bytes) => J(m.parse_route_bytes(file, bytes)),
+    /** The routes between two vertices of a network (its file's text) for `req` = {vehicle, from, to, weight, objective, form, pareto}. */
+    route_plan: (network, req) => J(m.route_plan(network, S(req))),
+    /** A network's drawing: {name, attribution, vertices: [[lon, lat]], edges: [{a, b, line}]}. */
+    network_outline: (network) => J(m.network_outline(network)),
   };
 }

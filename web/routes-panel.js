@@ -46,7 +46,15 @@ export async function buildRoute(r) {
     return { kind: 'bundled', name: r.name, file: r.file, nodes: out.nodes, distance_m: out.distance_m, time_s: out.time_s, notes: out.notes };
   }
   const out = call('parse_route', 'route.json', call('route_to_json', { name: r.name, nodes: r.nodes }));
+  if (r.kind === 'map') return { kind: 'map', name: r.name, nodes: r.nodes, distance_m: out.distance_m, time_s: out.time_s, vertices: r.vertices, search: r.search };
   return { kind: 'uploaded', name: r.name, nodes: r.nodes, distance_m: out.distance_m, time_s: out.time_s, outline: r.outline, notes: r.notes };
+}
+
+/** Adds built routes to the comparison and tells the page (the map's Find routes). */
+export function addRoutes(routes) {
+  for (const r of routes) addRoute(r);
+  renderRoutes();
+  changed();
 }
 
 /** Adds a built route to the comparison, under a unique name. */
@@ -125,6 +133,7 @@ export function renderRoutes() {
       actions);
     list.append(li);
   });
+  document.dispatchEvent(new CustomEvent('routes-rendered'));
 }
 
 function outlineSvg(pts, name) {

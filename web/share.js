@@ -219,7 +219,7 @@ function onlyKeys(o, keys, where) {
 // ---- comparison <-> wire object ----
 
 /**
- * `state` = {routes: [{name, kind: 'drawn'|'bundled'|'uploaded', profile?, file?, nodes}],
+ * `state` = {routes: [{name, kind: 'drawn'|'bundled'|'uploaded'|'map', profile?, file?, nodes, vertices? (map)}],
  *   vehicle: {preset, overrides} | {custom: spec}, weight, objective, soc, chargeBalance, units,
  *   model: 'default'|'thesis', diagnosis?: see packDiagnosis, view?: 'compare'|'diagnose'}
  */
@@ -234,6 +234,7 @@ export function toWire(state) {
         return w;
       }
       if (r.kind === 'bundled') return { k: 'b', f: r.file, n: r.name };
+      if (r.kind === 'map') return { k: 'm', n: r.name, ...packNodes(r.nodes), x: r.vertices || [] };
       return { k: 'u', n: r.name, ...packNodes(r.nodes) };
     }),
     veh: state.vehicle.custom ? { c: state.vehicle.custom } : { p: state.vehicle.preset, o: state.vehicle.overrides || {} },
@@ -285,7 +286,12 @@ export function fromWire(w) {
       onlyKeys(r, ['k', 'n', 'd', 'v', 'g', 'i'], at);
       return { kind: 'uploaded', name, nodes: unpackNodes(r, at) };
     }
-    fail(`${at}.kind: expected d, b or u`);
+    if (r.k === 'm') {
+      onlyKeys(r, ['k', 'n', 'd', 'v', 'g', 'i', 'x'], at);
+      if (!Array.isArray(r.x) || r.x.length > 100000 || !r.x.every((x) => Number.isInteger(x) && x >= 0)) fail(`${at}.vertices: expected a list of vertex numbers`);
+      return { kind: 'map', name, nodes: unpackNodes(r, at), vertices: r.x };
+    }
+    fail(`${at}.kind: expected d, b, u or m`);
   });
   if (!isObj(w.veh)) fail('vehicle: expected an object');
   let vehicle;
