@@ -641,7 +641,7 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   await diagnoseUpload(page, 'i3-2014', TORQUE_TRIP, TORQUE_CALIB);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
   t.diagnostic(fitted);
   const w = fittedWatts(fitted);
   assert.ok(Math.abs(w - 2500) <= 0.05 * 2500, `${w} W behind the shaft (2500 W injected)`);
@@ -691,7 +691,7 @@ test("a PHEV's fuel and battery are diagnosed as fuel-equivalent energy, by hybr
   await diagnoseUpload(page, 'camaro-phev', PHEV_TRIP);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const w = fittedWatts(await page.textContent('[data-testid=diagnosis-verdict-fitted]'));
+  const w = fittedWatts(await page.textContent('[data-testid=verdict-fitted]'));
   // The CLI fits 1,989 W on this file (2,000 W put in).
   assert.ok(Math.abs(w - 2000) <= 0.1 * 2000, `${w} W (2000 W put in)`);
   assert.match(await page.textContent('#diagnosis'), /fuel-equivalent energy \(fuel \+ 3 × battery\)/);
@@ -703,7 +703,7 @@ test("a PHEV's fuel and battery are diagnosed as fuel-equivalent energy, by hybr
   t.diagnostic(`PHEV link: ${link.length} characters`);
   await ctx0.close();
   const { ctx, fresh } = await diagnosisFromLink(link, 'accessory_power');
-  const w2 = fittedWatts(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'));
+  const w2 = fittedWatts(await fresh.textContent('[data-testid=verdict-fitted]'));
   assert.ok(Math.abs(w2 - w) <= 0.05 * w, `${w2} W from the link, ${w} W from the file`);
   await ctx.close();
 });
@@ -715,7 +715,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   await diagnoseUpload(page, 'camry-2018', RPM_TRIP, RPM_CALIB);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
   t.diagnostic(fitted);
   const w = fittedWatts(fitted);
   // The CLI fits 2,745 W on these two files (2,855 W with the column cut off).
@@ -731,7 +731,7 @@ test("a log with the engine speed: the model's engine runs at it, the heater is 
   // a fresh page from the link: the 1 Hz copy keeps the engine speed
   const { ctx, fresh } = await diagnosisFromLink(link, 'accessory_power');
   assert.match(await fresh.textContent('.diag-notes'), usedNote);
-  const w2 = fittedWatts(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'));
+  const w2 = fittedWatts(await fresh.textContent('[data-testid=verdict-fitted]'));
   assert.ok(Math.abs(w2 - w) <= 0.03 * w, `${w2} W from the link, ${w} W from the files`);
   await ctx.close();
 });
@@ -781,7 +781,7 @@ test('a trip that cannot tell two effects apart says so: the tie is marked in th
   assert.match(oab, /^Out and back: Fitted together as one road out and back/);
   assert.match(oab, /trips say rolling_resistance 1\.[234]\d* ± /, oab);
   // and the verdict says so next to the one trip's
-  const line = await page.textContent('[data-testid=diagnosis-verdict-way-back]');
+  const line = await page.textContent('[data-testid=verdict-way-back]');
   assert.match(line, /^With the way back: rolling_resistance \(rolling_resistance 1\.\d+ ± [\d.]+ × c_rr\) — the two trips (agree|together name)/, line);
   assert.equal(/agree/.test(line), verdict === 'rolling_resistance', line);
   await page.locator('[data-testid=validation-out-and-back]').scrollIntoViewIfNeeded();
@@ -1006,7 +1006,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   await diagnoseUpload(page, 'i3-2014', TRIP, [CALIB, CALIB_TOWN, TORQUE_CALIB]);
   assert.equal(await errorText(page), '');
   assert.equal(await verdictName(page), 'accessory_power');
-  const fitted = await page.textContent('[data-testid=diagnosis-verdict-fitted]');
+  const fitted = await page.textContent('[data-testid=verdict-fitted]');
   const cal = await page.textContent('[data-testid=calibration]');
   await page.waitForFunction(() => /fitted constants/.test(document.querySelector('[data-testid=diag-link-info]')?.textContent || ''));
   const info = await page.textContent('[data-testid=diag-link-info]');
@@ -1018,7 +1018,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   // A fresh page: the same calibration and verdict, without the calibration trip.
   const { ctx: ctx2, fresh } = await diagnosisFromLink(url, 'accessory_power');
   assert.equal(await fresh.textContent('[data-testid=calibration]'), cal, 'the calibration as the sender saw it');
-  assert.equal(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'), fitted, 'the same fit (the fixture is 1 Hz already)');
+  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted, 'the same fit (the fixture is 1 Hz already)');
   assert.match(await fresh.textContent('#diag-calibrate-name'), /i3-hwfet-calibration\.csv \+ .*\(its fitted constants only, from the link: upload the trip to add trips to it or to calibrate another vehicle\)/);
   assert.equal(await fresh.locator('[data-testid=calibrate-add]').count(), 0, 'no trip to add to');
   await shot(fresh, '23-diagnosis-calibration-constants-from-link');
@@ -1029,7 +1029,7 @@ test('a calibration too long for the link goes in as its fitted constants: the l
   await fresh.selectOption('[data-testid=vehicle-select]', 'i3-2014');
   await diagDone(fresh);
   assert.equal(await verdictName(fresh), 'accessory_power');
-  assert.equal(await fresh.textContent('[data-testid=diagnosis-verdict-fitted]'), fitted);
+  assert.equal(await fresh.textContent('[data-testid=verdict-fitted]'), fitted);
   // Sharing again from the fresh page keeps the constants.
   const again = await shareUrl(fresh);
   const { ctx: ctx3, fresh: third } = await diagnosisFromLink(again, 'accessory_power');
