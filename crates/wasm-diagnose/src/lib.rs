@@ -6,10 +6,10 @@
 use wasm_bindgen::prelude::*;
 
 use ecoroute_api as api;
-use ecoroute_wasm_boundary::{err, from_json, to_json};
 use ecoroute_routing::cost::Costs;
 use ecoroute_routing::plan::{plan, Found, Request, MAX_LABELS};
 use ecoroute_spec::network::Network;
+use ecoroute_wasm_boundary::{err, from_json, to_json};
 
 #[wasm_bindgen(start)]
 pub fn start() {
