@@ -1,40 +1,13 @@
 // The default demo (routes/demo/README.md): the answer depends on the car and on the
 // time-versus-energy slider. node --test tests/e2e/ (dist/ built by scripts/build.sh)
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { launchChromium, serve } from './serve.mjs';
+import { ART, pageHarness } from './serve.mjs';
 
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(HERE, '../..');
-const DIST = process.env.ECOROUTE_DIST || path.join(ROOT, 'dist');
-const ART = path.join(ROOT, 'test-artifacts');
+const site = pageHarness('pkg/ecoroute_bg.wasm');
 
-let server, browser;
-before(async () => {
-  assert.ok(fs.existsSync(path.join(DIST, 'pkg/ecoroute_bg.wasm')), `${DIST} is not built: run scripts/build.sh`);
-  fs.mkdirSync(ART, { recursive: true });
-  server = await serve(DIST);
-  browser = await launchChromium(chromium);
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-async function open() {
-  const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-  const page = await ctx.newPage();
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(server.url);
-  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
-  await page.waitForSelector('[data-testid=ranking] > *');
-  return { ctx, page, errors };
-}
+const open = () => site.open(1280, 900);
 
 const first = (page) => page.getAttribute('[data-testid=ranking] > :first-child', 'data-route');
 const answer = (page) => page.textContent('[data-testid=verdict]');

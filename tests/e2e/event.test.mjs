@@ -1,40 +1,14 @@
 // Event mode for a booth (web/event-mode.js): it presents the page's own comparison, loops by
 // itself, pauses on input and resumes, and fills a 1920×1080 screen. node --test tests/e2e/
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { launchChromium, serve } from './serve.mjs';
+import { ART, pageHarness } from './serve.mjs';
 
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(HERE, '../..');
-const DIST = process.env.ECOROUTE_DIST || path.join(ROOT, 'dist');
-const ART = path.join(ROOT, 'test-artifacts');
-
-let server, browser;
-before(async () => {
-  assert.ok(fs.existsSync(path.join(DIST, 'pkg/ecoroute_bg.wasm')), `${DIST} is not built: run scripts/build.sh`);
-  fs.mkdirSync(ART, { recursive: true });
-  server = await serve(DIST);
-  browser = await launchChromium(chromium);
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const site = pageHarness('pkg/ecoroute_bg.wasm');
 
 /** A booth screen; `query` sets the loop's timing (?event-interval=MS&event-resume=MS). */
-async function open(query = '', hash = '') {
-  const ctx = await browser.newContext({ viewport: { width: 1920, height: 1080 } });
-  const page = await ctx.newPage();
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(server.url + query + hash);
-  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
-  return { ctx, page, errors };
-}
+const open = (query = '', hash = '') => site.open(1920, 1080, query + hash, { ranked: false });
 const slideAt = (page) => page.getAttribute('#event', 'data-slide').then(Number);
 const loopMode = (page) => page.getAttribute('#event', 'data-loop');
 const slideText = (page) => page.textContent('#event-slide');

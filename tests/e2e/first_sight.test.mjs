@@ -5,44 +5,15 @@
 // scrolling and with readable charts, a route editor that follows the
 // pointer, and the smaller points of the same review.
 // node --test --test-concurrency=1 tests/e2e/
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { launchChromium, serve } from './serve.mjs';
+import { ART, ROOT, pageHarness } from './serve.mjs';
+import fs from 'node:fs';
 
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(HERE, '../..');
-const DIST = process.env.ECOROUTE_DIST || path.join(ROOT, 'dist');
-const ART = path.join(ROOT, 'test-artifacts');
+const site = pageHarness('pkg/ecoroute_bg.wasm');
 
-let server, browser;
-const pageErrors = [];
-
-before(async () => {
-  assert.ok(fs.existsSync(path.join(DIST, 'pkg/ecoroute_bg.wasm')), `${DIST} is not built: run scripts/build.sh`);
-  fs.mkdirSync(ART, { recursive: true });
-  server = await serve(DIST);
-  browser = await launchChromium(chromium);
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-  assert.deepEqual(pageErrors, [], 'no uncaught page errors');
-});
-
-async function open(width, height, hash = '') {
-  const ctx = await browser.newContext({ viewport: { width, height } });
-  const page = await ctx.newPage();
-  page.on('pageerror', (e) => pageErrors.push(e.message));
-  await page.goto(server.url + hash);
-  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
-  await page.waitForSelector('[data-testid=ranking] > *');
-  return { ctx, page };
-}
+const open = (width, height, hash = '') => site.open(width, height, hash);
 
 /** Picks the electric Camaro (the page opens with a petrol car), waiting for its arrival-charge column. */
 async function bev(page) {

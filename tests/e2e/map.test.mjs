@@ -3,44 +3,14 @@
 // selects, the found routes added to the comparison and ranked, drawn on the
 // map, and carried by a share link into a fresh page.
 // node --test --test-concurrency=1 tests/e2e/
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { launchChromium, serve } from './serve.mjs';
+import { ART, pageHarness } from './serve.mjs';
 
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(HERE, '../..');
-const DIST = process.env.ECOROUTE_DIST || path.join(ROOT, 'dist');
-const ART = path.join(ROOT, 'test-artifacts');
+const site = pageHarness('routes/networks/denver.json');
 
-let server, browser;
-const pageErrors = [];
-
-before(async () => {
-  assert.ok(fs.existsSync(path.join(DIST, 'routes/networks/denver.json')), `${DIST} is not built: run scripts/build.sh`);
-  fs.mkdirSync(ART, { recursive: true });
-  server = await serve(DIST);
-  browser = await launchChromium(chromium);
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-  assert.deepEqual(pageErrors, [], 'no uncaught page errors');
-});
-
-async function open(width, height, hash = '') {
-  const ctx = await browser.newContext({ viewport: { width, height } });
-  const page = await ctx.newPage();
-  page.on('pageerror', (e) => pageErrors.push(e.message));
-  await page.goto(server.url + hash);
-  await page.waitForSelector('body[data-ready="1"]', { state: 'attached' });
-  await page.waitForSelector('[data-testid=ranking] > *');
-  return { ctx, page };
-}
+const open = (width, height, hash = '') => site.open(width, height, hash);
 
 const ranked = (page) => page.$$eval('[data-testid=ranking] > *', (els) => els.map((e) => e.dataset.route));
 const mapRoutes = async (page) => (await ranked(page)).filter((n) => n.includes('→'));
@@ -118,7 +88,7 @@ test('the keyboard selects find routes too, and a link with map routes opens in 
   await page.click('[data-testid=share-link]');
   await page.waitForFunction(() => /Copied|Select/.test(document.querySelector('#share-info').textContent));
   const url = await page.inputValue('[data-testid=share-url]');
-  const fresh = await open(390, 844, url.slice(server.url.length));
+  const fresh = await open(390, 844, url.slice(site.server.url.length));
   assert.deepEqual(await ranked(fresh.page), want);
   assert.equal(await fresh.page.textContent('[data-testid=error]'), '');
   // The map draws the linked routes from their vertices.
