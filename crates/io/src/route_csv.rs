@@ -296,6 +296,9 @@ mod tests {
         assert!(e.contains("line 4") && e.contains("expected 2 values"), "{e}");
         let e = parse("b.csv", "distance_m,speed_mps\n0,0\n10,-5\n").unwrap_err().to_string();
         assert!(e.contains("line 3") && e.contains("negative"), "{e}");
+        // A time far past any drive (found by fuzzing): its distance is refused, not simulated to inf.
+        let e = parse("b.csv", "time_s,speed_mps\n0,0\n10,2\n6128e256,0.2\n").unwrap_err().to_string();
+        assert!(e.contains("distance must be a number from"), "{e}");
     }
 
     #[test]

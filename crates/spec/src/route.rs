@@ -24,6 +24,10 @@ pub const MAX_GRADE_PCT: f64 = 60.0;
 pub const MAX_SPEED_MPS: f64 = 100.0;
 /// Largest accepted number of nodes.
 pub const MAX_NODES: usize = 2_000_000;
+/// The longest route accepted, m (100,000 km: a drive cycle repeated a
+/// thousand times is 12,000 km); beyond it a route is a typo, and its
+/// energies would overflow.
+pub const MAX_DISTANCE_M: f64 = 1e8;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Node {
@@ -91,8 +95,8 @@ impl Route {
             return Err(Error::input(file, format!("{} nodes is more than the limit of {MAX_NODES}", self.nodes.len())));
         }
         for (i, n) in self.nodes.iter().enumerate() {
-            if !n.distance_m.is_finite() {
-                return Err(at(i, format!("distance must be a finite number, got {}", show(n.distance_m))));
+            if !n.distance_m.is_finite() || n.distance_m.abs() > MAX_DISTANCE_M {
+                return Err(at(i, format!("distance must be a number from -{MAX_DISTANCE_M:e} to {MAX_DISTANCE_M:e} m, got {}", show(n.distance_m))));
             }
             if !n.speed_mps.is_finite() || n.speed_mps < 0.0 || n.speed_mps > MAX_SPEED_MPS {
                 return Err(at(i, format!("speed must be from 0 to {MAX_SPEED_MPS} m/s, got {} m/s", show(n.speed_mps))));
