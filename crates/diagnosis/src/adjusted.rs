@@ -1,6 +1,8 @@
 //! The vehicle a diagnosis runs: the model's with effects applied (or, for
 //! the fuel series, carried), and what a calibration fixed about the car.
 
+use serde::{Deserialize, Serialize};
+
 use crate::effects::EffectKind;
 use crate::noise;
 use crate::trip::Discrepancy;
@@ -29,11 +31,30 @@ pub struct Adjusted {
     /// torque (`shaft::calibrate`); the split uses this `Adjusted` itself
     /// when there is none.
     pub shaft: Option<Box<Adjusted>>,
+    /// How far one trip strays from the others on each side of the motor
+    /// shaft (`shaft::between_trip_bands`), on the split's vehicle when
+    /// the calibration joined at least three trips.
+    pub side_bands: Option<SideBands>,
+    /// The noise band is never narrower than this, % (a side's
+    /// between-trip band while that side is diagnosed).
+    pub band_floor_pct: f64,
+}
+
+/// The between-trip noise band of each side of the motor shaft, ±%: twice
+/// the root mean square of the gap of each calibration trip held out from a
+/// split calibrated on the others.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SideBands {
+    pub road_pct: f64,
+    pub powertrain_pct: f64,
+    /// How many trips were held out in turn.
+    pub trips: usize,
 }
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None, shaft: None }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None, shaft: None, side_bands: None, band_floor_pct: 0.0 }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();

@@ -59,6 +59,9 @@ pub struct CalibratedState {
 pub struct ShaftState {
     pub applied: Vec<(EffectKind, f64)>,
     pub fixed: Vec<EffectKind>,
+    /// The between-trip bands (a calibration on three trips or more).
+    #[serde(default)]
+    pub bands: Option<super::SideBands>,
 }
 
 /// Identifies a base vehicle: FNV-1a (64 bit) of its derived parameters'
@@ -85,7 +88,7 @@ impl CalibratedState {
             noise_gap_pct: adj.noise_gap_pct,
             discrepancy: adj.discrepancy.clone(),
             drift: adj.drift,
-            shaft: adj.shaft.as_ref().map(|s| ShaftState { applied: s.applied.clone(), fixed: s.fixed.clone() }),
+            shaft: adj.shaft.as_ref().map(|s| ShaftState { applied: s.applied.clone(), fixed: s.fixed.clone(), bands: s.side_bands }),
             report: report.clone(),
         }
     }
@@ -121,7 +124,15 @@ impl CalibratedState {
             adj.drift = Some(n);
         }
         if let Some(s) = &self.shaft {
-            adj.shaft = Some(Box::new(with_checked(Adjusted::new(base), &s.applied, &s.fixed, "shaft.", &bad)?));
+            let mut shaft = with_checked(Adjusted::new(base), &s.applied, &s.fixed, "shaft.", &bad)?;
+            if let Some(b) = s.bands {
+                let ok = |x: f64| x.is_finite() && (NOISE_GAP_PCT..=super::shaft::MAX_SIDE_BAND_PCT).contains(&x);
+                if !ok(b.road_pct) || !ok(b.powertrain_pct) || b.trips < super::shaft::MIN_TRIPS_FOR_BANDS || b.trips > MAX_APPLIED {
+                    return Err(bad(format!("shaft.bands: expected bands of {NOISE_GAP_PCT} to {} % from {} to {MAX_APPLIED} trips", super::shaft::MAX_SIDE_BAND_PCT, super::shaft::MIN_TRIPS_FOR_BANDS)));
+                }
+                shaft.side_bands = Some(b);
+            }
+            adj.shaft = Some(Box::new(shaft));
         }
         Ok(adj)
     }

@@ -95,7 +95,8 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     adj.drift = noise::DriftNoise::estimate(&resid, trip::WINDOW_S);
     // The split's own constants, on the shaft and the battery, when the
     // trip has a motor torque.
-    let shaft_effects = shaft_cal.map(|(s, reports)| {
+    let shaft_effects = shaft_cal.map(|(mut s, reports)| {
+        s.side_bands = shaft::between_trip_bands(trip, v);
         adj.shaft = Some(Box::new(s));
         reports
     });

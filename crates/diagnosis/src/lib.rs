@@ -146,7 +146,7 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
     let reports = effect_reports(&sel, &data);
     let m_sum: f64 = data.measured_j.iter().sum();
     let s_sum: f64 = sel.baseline.full_sim.iter().sum();
-    let chosen = chosen_effects(&sel);
+    let mut chosen = chosen_effects(&sel);
     let mut corrected = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].heldout_sim.clone());
     let mut verdict = Named { verdict: sel.verdict, effects: chosen.iter().map(|(e, _)| *e).collect(), reason: sel.reason.clone(), ties: sel.ties.clone() };
     let mut verdict_params = sel.chosen.map(|i| reports[i].params.clone()).unwrap_or_default();
@@ -156,8 +156,18 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
     let split = shaft::split(trip, &data, shaft_adj);
     let mut split_steps = None;
     let mut split_effects = None;
+    let mut none_by_split = false;
     if let Some((sp, road_sel, pt_sel)) = &split {
-        if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
+        if sp.road.verdict == Verdict::None && sp.powertrain.verdict == Verdict::None {
+            // Both sides within their noise: the gap is too (the two parts
+            // add up to it), whatever the whole-gap fit with its narrower
+            // one-trip band would make of it.
+            none_by_split = true;
+            chosen.clear();
+            corrected = sel.baseline.full_sim.clone();
+            verdict_params.clear();
+            verdict = Named { verdict: Verdict::None, effects: Vec::new(), reason: format!("split at the motor shaft (the log's torque): powertrain side {:+.0} kJ (none: {}); road side {:+.0} kJ (none: {})", sp.powertrain_part_kj, sp.powertrain.verdict_reason, sp.road_part_kj, sp.road.verdict_reason), ties: Vec::new() };
+        } else if let Some(c) = shaft::combined(&data, shaft_adj, sp, road_sel, pt_sel) {
             split_steps = Some((c.steps_all, c.steps_heldout));
             split_effects = Some(c.effects_all);
             corrected = c.heldout_sim;
@@ -177,6 +187,7 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         // Before: the model as the whole gap sees it (as `simulated_kj`);
         // after: the split's model with its effects (as `corrected_kj`).
         Some((s1, sh)) => shares(&data, &trace, &e0, &correction, s1, sh),
+        None if none_by_split => shares(&data, &trace, &e0, &correction, &e0, &e0),
         None => {
             let (_, e1) = data.step_energies(&after.vehicle, &post);
             let e_heldout = heldout_steps(&data, adj, &trace, &sel).unwrap_or_else(|| e1.clone());

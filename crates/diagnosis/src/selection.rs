@@ -97,9 +97,9 @@ pub(crate) fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, cali
     let (worst, gap_before_pct, band) = ranges
         .iter()
         .enumerate()
-        .map(|(k, r)| (k, leg_gap(&base.full_sim, r), trip_band_pct(adj.noise_gap_pct, r.len())))
+        .map(|(k, r)| (k, leg_gap(&base.full_sim, r), trip_band_pct(adj.noise_gap_pct, r.len()).max(adj.band_floor_pct)))
         .max_by(|a, b| (a.1.abs() / a.2).total_cmp(&(b.1.abs() / b.2)))
-        .unwrap_or((0, 0.0, trip_band_pct(adj.noise_gap_pct, n)));
+        .unwrap_or((0, 0.0, trip_band_pct(adj.noise_gap_pct, n).max(adj.band_floor_pct)));
     let mut singles: Vec<Candidate> = offered(adj, fuel_kj, calibrating)
         .into_iter()
         .map(|e| fit::fit_single(obs, v, e, e.bounds(v, fuel_kj), e.neutral(v)))

@@ -161,8 +161,12 @@ pub fn split(trip: &MeasuredTrip, data: &TripData, adj: &Adjusted) -> Option<(Sh
     let battery_model_kj = plain(data).simulate(&adj.vehicle, &adj.post).iter().sum::<f64>() / 1000.0;
     let road_data = data.on_channel(Channel::MotorShaft, &shaft_w);
     let pt = OnMeasuredShaft::new(data, trip, &adj.vehicle)?;
-    let (road, road_sel) = side(&road_data, adj, Channel::MotorShaft.name());
-    let (powertrain, pt_sel) = side(&pt, adj, Channel::Battery.name());
+    // Each side judged against how far one trip strays from another there
+    // (wind and road on the road side; loads and losses behind the shaft).
+    let floor = |pct: f64| Adjusted { band_floor_pct: pct, ..adj.clone() };
+    let bands = adj.side_bands;
+    let (road, road_sel) = side(&road_data, &floor(bands.map_or(0.0, |b| b.road_pct)), Channel::MotorShaft.name());
+    let (powertrain, pt_sel) = side(&pt, &floor(bands.map_or(0.0, |b| b.powertrain_pct)), Channel::Battery.name());
     let on_shaft_kj = powertrain.simulated_kj;
     let measured_kj = powertrain.measured_kj;
     let split = ShaftSplit { road_part_kj: on_shaft_kj - battery_model_kj, powertrain_part_kj: measured_kj - on_shaft_kj, battery_on_measured_shaft_kj: on_shaft_kj, road, powertrain };
@@ -219,6 +223,42 @@ pub fn calibrate(trip: &MeasuredTrip, data: &TripData, base: &Adjusted) -> Optio
     }
     Some((adj, reports))
 }
+
+/// Leave-one-trip-out on a calibration of at least three trips joined
+/// (`MeasuredTrip::parts`): the split calibrated on all trips but one
+/// (`calibrate`), and the gap of the one left out on each side. Their root
+/// mean square, twice, is how far a trip of this car strays from what the
+/// others teach on that side — wind and road wetness on the road side,
+/// loads and losses behind the shaft — which a trip's own blocks cannot
+/// show (the 5-minute blocks of one trip share its weather). None with
+/// fewer trips or without a torque.
+pub fn between_trip_bands(trip: &MeasuredTrip, v: &Vehicle) -> Option<super::SideBands> {
+    let parts = trip.split_parts();
+    if parts.len() < MIN_TRIPS_FOR_BANDS {
+        return None;
+    }
+    let (mut road, mut pt) = (Vec::new(), Vec::new());
+    for k in 0..parts.len() {
+        let others: Vec<MeasuredTrip> = parts.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, t)| t.clone()).collect();
+        let joined = MeasuredTrip::join(&others).ok()?;
+        let data = TripData::new(&joined, v).ok()?;
+        let (adj, _) = calibrate(&joined, &data, &Adjusted::new(v))?;
+        let held = TripData::new(&parts[k], v).ok()?;
+        let road_data = held.on_channel(Channel::MotorShaft, &measured_shaft_w(&parts[k], &adj.vehicle)?);
+        let on_shaft = OnMeasuredShaft::new(&held, &parts[k], &adj.vehicle)?;
+        let gap = |obs: &dyn Observer| gap_pct(obs.measured().iter().sum(), obs.simulate(&adj.vehicle, &adj.post).iter().sum());
+        road.push(gap(&road_data));
+        pt.push(gap(&on_shaft));
+    }
+    let band = |g: &[f64]| (2.0 * (g.iter().map(|x| x * x).sum::<f64>() / g.len() as f64).sqrt()).clamp(super::NOISE_GAP_PCT, MAX_SIDE_BAND_PCT);
+    Some(super::SideBands { road_pct: band(&road), powertrain_pct: band(&pt), trips: parts.len() })
+}
+
+/// Fewest calibration trips to measure a between-trip band from.
+pub const MIN_TRIPS_FOR_BANDS: usize = 3;
+/// A between-trip band wider than this says the trips are not of one car
+/// on comparable days; it is capped, %.
+pub const MAX_SIDE_BAND_PCT: f64 = 40.0;
 
 fn param_report(p: &fit::Param) -> super::ParamReport {
     super::ParamReport { name: p.effect.name().into(), magnitude: p.value, unit: p.effect.unit().into(), uncertainty: p.uncertainty, at_bound: p.at_bound }

@@ -5,6 +5,7 @@
 //! model: that crate depends on the spec alone.
 
 pub mod check;
+pub mod real_check;
 pub mod separability;
 
 use ecoroute_io as io;

@@ -19,6 +19,7 @@ mod battery;
 mod car;
 mod drive;
 mod engine;
+pub mod inject;
 mod motor;
 pub mod rng;
 mod sensors;

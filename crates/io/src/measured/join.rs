@@ -66,6 +66,7 @@ impl MeasuredTrip {
             engine_speed_rad_s: keep_engine_speed.then(Vec::new),
             columns: first.columns.clone(),
             ignored: Vec::new(),
+            parts: Vec::with_capacity(trips.len()),
             notes: vec![format!("{} trips joined end to end, {} s apart: {}", trips.len(), show(JOIN_GAP_S), list.join(", "))],
         };
         for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque), ("engine speed", &has_engine_speed, keep_engine_speed)] {
@@ -82,6 +83,7 @@ impl MeasuredTrip {
         };
         let mut start = 0.0;
         for t in trips {
+            out.parts.push(out.time_s.len());
             let t0 = t.time_s.first().copied().unwrap_or(0.0);
             out.time_s.extend(t.time_s.iter().map(|x| x - t0 + start));
             start = out.time_s.last().copied().unwrap_or(start) + JOIN_GAP_S;
@@ -104,5 +106,49 @@ impl MeasuredTrip {
             _ => None,
         };
         Ok(out)
+    }
+}
+
+impl MeasuredTrip {
+    /// The trips a joined trip was made of ([`MeasuredTrip::parts`]), each
+    /// with its own samples, times from 0 and its grade as joined; the trip
+    /// itself when it is one.
+    pub fn split_parts(&self) -> Vec<MeasuredTrip> {
+        if self.parts.len() < 2 {
+            return vec![self.clone()];
+        }
+        let ends: Vec<usize> = self.parts[1..].iter().copied().chain(std::iter::once(self.len())).collect();
+        self.parts
+            .iter()
+            .zip(ends)
+            .enumerate()
+            .map(|(k, (&a, b))| {
+                let cut = |v: &Option<Vec<f64>>| v.as_ref().map(|v| v[a.min(v.len())..b.min(v.len())].to_vec());
+                let t0 = self.time_s[a];
+                MeasuredTrip {
+                    name: self.name.split(" + ").nth(k).unwrap_or(&self.name).to_string(),
+                    file: self.file.split(" + ").nth(k).unwrap_or(&self.file).to_string(),
+                    time_s: self.time_s[a..b].iter().map(|t| t - t0).collect(),
+                    time_origin_s: None,
+                    speed_mps: self.speed_mps[a..b].to_vec(),
+                    grade_pct: cut(&self.grade_pct),
+                    elevation_m: cut(&self.elevation_m),
+                    ambient_c: cut(&self.ambient_c),
+                    battery_power_w: cut(&self.battery_power_w),
+                    fuel: self.fuel.as_ref().map(|f| match f {
+                        FuelChannel::MassGps(v) => FuelChannel::MassGps(v[a..b].to_vec()),
+                        FuelChannel::VolumeCcps(v) => FuelChannel::VolumeCcps(v[a..b].to_vec()),
+                        FuelChannel::PowerW(v) => FuelChannel::PowerW(v[a..b].to_vec()),
+                    }),
+                    soc_pct: cut(&self.soc_pct),
+                    motor_torque_nm: cut(&self.motor_torque_nm),
+                    engine_speed_rad_s: cut(&self.engine_speed_rad_s),
+                    columns: self.columns.clone(),
+                    ignored: Vec::new(),
+                    notes: Vec::new(),
+                    parts: Vec::new(),
+                }
+            })
+            .collect()
     }
 }

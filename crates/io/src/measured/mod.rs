@@ -136,6 +136,11 @@ pub struct MeasuredTrip {
     /// Things the user should know (a detected sign convention, decimal
     /// commas, Latin-1, assumed units...).
     pub notes: Vec<String>,
+    /// Where each trip of several joined into this one starts, as sample
+    /// indices (the first 0); empty for one trip. A calibration on several
+    /// trips holds each out in turn to measure how far one trip strays from
+    /// the others (`# parts:` in the CSV).
+    pub parts: Vec<usize>,
 }
 
 // ---------------------------------------------------------------------------

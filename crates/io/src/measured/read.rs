@@ -76,6 +76,7 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
     }
     let mut name: Option<String> = None;
     let mut notes: Vec<String> = Vec::new();
+    let mut parts: (usize, Vec<usize>) = (0, Vec::new());
     let mut ignored: Vec<String> = Vec::new();
     let mut header: Option<(usize, char, usize, Vec<String>)> = None; // line, separator, cells, headers
     let mut slots: Vec<Slot> = Vec::new();
@@ -98,6 +99,8 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
             } else if c.len() >= 5 && c.is_char_boundary(5) && c[..5].eq_ignore_ascii_case("note:") && notes.len() < MAX_COMMENT_NOTES {
                 // What was done to the file before (e.g. a pairing with a track), kept for the reader.
                 notes.push(c[5..].trim().chars().take(300).collect());
+            } else if c.len() >= 6 && c.is_char_boundary(6) && c[..6].eq_ignore_ascii_case("parts:") {
+                parts = (line_no, c[6..].split_whitespace().map(|x| x.parse::<usize>().map_err(|_| Error::line(file, line_no, format!("# parts: expected sample indices (whole numbers), got {x:?}")))).collect::<Result<Vec<_>>>()?);
             }
             continue;
         }
@@ -298,7 +301,12 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         crate::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes })
+    let (parts_line, parts) = parts;
+    let increasing = parts.windows(2).all(|w| w[0] < w[1]);
+    if !parts.is_empty() && (parts[0] != 0 || !increasing || parts.last().is_some_and(|&k| k >= time_s.len())) {
+        return Err(Error::line(file, parts_line, format!("# parts: expected increasing sample indices from 0, each below the {} samples read", time_s.len())));
+    }
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes, parts })
 }
 
 /// Classifies the headers and picks the columns to read: the first of each

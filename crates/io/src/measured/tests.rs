@@ -452,6 +452,7 @@ fn empty_trip_methods_do_not_panic() {
         columns: vec![],
         ignored: vec![],
         notes: vec![],
+        parts: vec![],
     };
     assert!(t.is_empty() && t.distance_m().is_empty() && t.grade_series_pct(100.0).is_empty());
 }
@@ -484,9 +485,28 @@ fn joined_trips_follow_each_other_with_their_own_grades() {
     // The CSV text reads back to the same samples.
     let back = parse("j.csv", &j.to_csv(&j.notes)).unwrap();
     assert_eq!((back.time_s.clone(), back.speed_mps.clone(), back.grade_pct.clone(), back.battery_power_w.clone()), (j.time_s.clone(), j.speed_mps.clone(), j.grade_pct.clone(), j.battery_power_w.clone()));
+    // Where each trip starts, kept through the CSV.
+    assert_eq!(j.parts, vec![0, 61]);
+    assert_eq!(back.parts, j.parts);
+    // And split again into the trips, their samples as they were.
+    let split = back.split_parts();
+    assert_eq!(split.len(), 2);
+    assert_eq!((split[1].time_s.clone(), split[1].battery_power_w.clone()), (b.time_s.clone(), b.battery_power_w.clone()));
+    assert_eq!(split[0].speed_mps, a.speed_mps);
     // One trip is itself.
     assert_eq!(MeasuredTrip::join(&[a.clone()]).unwrap(), a);
     assert!(MeasuredTrip::join(&[]).is_err());
+}
+
+/// A `# parts:` comment that does not fit the rows is refused on its line.
+#[test]
+fn parts_must_be_increasing_sample_indices() {
+    let rows = "time_s,speed_mps,battery_power_kw\n0,0,1\n1,1,2\n2,1,2\n";
+    assert_eq!(parse("p.csv", &format!("# parts: 0 2\n{rows}")).unwrap().parts, vec![0, 2]);
+    for bad in ["# parts: 0 3", "# parts: 1 2", "# parts: 0 2 2", "# parts: 0 x"] {
+        let e = parse("p.csv", &format!("{bad}\n{rows}")).unwrap_err().to_string();
+        assert!(e.contains("p.csv") && e.contains("line 1") && e.contains("# parts:"), "{bad}: {e}");
+    }
 }
 
 #[test]

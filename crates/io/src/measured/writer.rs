@@ -45,6 +45,9 @@ impl MeasuredTrip {
         for n in notes {
             out += &format!("# note: {}\n", one_line(n));
         }
+        if !self.parts.is_empty() {
+            out += &format!("# parts: {}\n", self.parts.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(" "));
+        }
         out += &cols.iter().map(|c| c.0).collect::<Vec<_>>().join(",");
         out.push('\n');
         for k in 0..self.time_s.len() {
