@@ -456,7 +456,7 @@ export class DiagnosisView {
       el('td', { text: fix(side.simulated_kj, 0) }),
       el('td', { text: pct(side.gap_before_pct) }),
       el('td', { text: fix(part, 0) }),
-      el('td', {}, el('strong', { class: 'side-verdict', text: side.verdict }), side.effects.length && side.verdict_effects.length ? el('span', { class: 'muted', text: ` ${side.effects[0].params.map((p) => paramText(p)).join(', ')}` }) : null),
+      el('td', {}, el('strong', { class: 'side-verdict', text: side.verdict }), side.verdict_params.length ? el('span', { class: 'muted', text: ` ${side.verdict_params.map((p) => paramText(p)).join(', ')}` }) : null),
       el('td', { text: pct(side.gap_after_pct) }));
     const details = (label, side) => el('details', { class: 'shaft-side' }, el('summary', { text: D.sideCandidates(label) }), this.candidatesTable(side.effects, side.verdict_effects, side.verdict_ties || []));
     return el('div', { dataset: { testid: 'shaft' } },

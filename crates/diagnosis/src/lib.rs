@@ -65,6 +65,32 @@ pub fn diagnosis_spec(spec: &crate::vehicle::VehicleSpec) -> crate::vehicle::Veh
     }
 }
 
+/// Below this mean ambient a trip is cold, °C: a heater runs, and the road
+/// load departs from the 20 °C coast-down by more than the air density and
+/// ISO 28580's tyre correction say (tyres that warm up over the trip, wet
+/// or snowy roads).
+pub const COLD_C: f64 = 10.0;
+
+/// The combined cold-weather reading: on a cold trip a load alone would
+/// absorb the cold road's extra rolling resistance as heater watts (the
+/// whole-gap fit read 1.77, 1.55 and 2.40 kW for the 1.45, 1.27 and
+/// 1.94 kW logged on TripB16, B17 and B23), so a load is read together
+/// with the rolling resistance, the pair fitted on the same folds, when it
+/// is among the candidates and at no bound. The verdict stays the load;
+/// the pair's ties and score are reported as they are.
+fn cold_reading(sel: &mut Selection, ambient_c: Option<f64>) {
+    let cold = ambient_c.is_some_and(|t| t < COLD_C);
+    let Some(i) = sel.chosen.filter(|_| cold) else { return };
+    let is = |c: &fit::Candidate, kinds: &[EffectKind]| c.params.len() == kinds.len() && kinds.iter().all(|k| c.params.iter().any(|p| p.effect == *k));
+    if !is(&sel.ranked[i], &[EffectKind::AccessoryPower]) {
+        return;
+    }
+    if let Some(j) = sel.ranked.iter().position(|c| is(c, &[EffectKind::AccessoryPower, EffectKind::RollingResistance]) && !c.any_at_bound()) {
+        sel.chosen = Some(j);
+        sel.reason = format!("{}; read at {:.1} °C together with the rolling resistance (a combined cold-weather reading: the heater and the cold road, which a load alone absorbs)", sel.reason, ambient_c.unwrap_or(f64::NAN));
+    }
+}
+
 /// A gap within this (|measured − model| / measured) is within what the
 /// model and the measurement can be expected to agree to, %: the thesis'
 /// own validation counts ±3 % on a cycle's energy as agreement (4.7).
@@ -142,7 +168,8 @@ struct Named {
 pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&MeasuredTrip>, way_back: bool) -> Result<Diagnosis> {
     let data = prepared(adj, trip)?;
     let fuel = fuel_kj(&data, adj);
-    let sel = select(&data, adj, fuel);
+    let mut sel = select(&data, adj, fuel);
+    cold_reading(&mut sel, data.mean_ambient_c);
     let reports = effect_reports(&sel, &data);
     let m_sum: f64 = data.measured_j.iter().sum();
     let s_sum: f64 = sel.baseline.full_sim.iter().sum();

@@ -122,9 +122,19 @@ pub(crate) fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, cali
     }
     let mut ranked: Vec<Candidate> = singles.into_iter().chain(pairs).collect();
     ranked.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal));
-    let best = ranked.first().filter(|c| (calibrating || !c.any_at_bound()) && c.score < base.score);
     let improvement = |c: &Candidate| 1.0 - c.cv_sse / base.cv_sse.max(1e-300);
-    let best = best.filter(|c| calibrating || gap_before_pct.abs() > band || improvement(c) >= STRONG_IMPROVEMENT);
+    let mut best_at = Some(0).filter(|_| ranked.first().is_some_and(|c| (calibrating || !c.any_at_bound()) && c.score < base.score));
+    best_at = best_at.filter(|&i| calibrating || gap_before_pct.abs() > band || improvement(&ranked[i]) >= STRONG_IMPROVEMENT);
+    // A gap beyond the band that no candidate follows window by window (the
+    // windows' own noise is larger than the effect's shape) may still be
+    // closed on held-out windows by one: the best-ranked candidate whose
+    // held-out gap is within the band is named, as closing the gap only.
+    let closes_only = best_at.is_none() && !calibrating && gap_before_pct.abs() > band;
+    if closes_only {
+        best_at = ranked.iter().position(|c| !c.any_at_bound() && ranges.get(worst).is_some_and(|r| leg_gap(&c.heldout_sim, r).abs() <= band));
+    }
+    let closes_only = closes_only && best_at.is_some();
+    let best = best_at.map(|i| &ranked[i]);
     let mut ties = Vec::new();
     // Several trips: the one the band was judged on.
     let the_gap = if ranges.len() > 1 { format!("the gap of trip {} of {} (the furthest outside its band)", worst + 1, ranges.len()) } else { "the gap".to_string() };
@@ -153,7 +163,12 @@ pub(crate) fn select_with(obs: &dyn Observer, adj: &Adjusted, fuel_kj: f64, cali
                     .collect();
                 let close: Vec<&str> = ties.iter().map(|e| e.name()).collect();
                 let tie = if close.is_empty() { String::new() } else { format!("; {} score{} within {:.0} % of it (hard to tell apart on this trip)", close.join(", "), if close.len() == 1 { "s" } else { "" }, 100.0 * RUNNER_UP_MARGIN) };
-                (Some(0), name, format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after_shown:+.1} % of the {gap_shown:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM))
+                let why = if closes_only {
+                    format!("{} closes the gap on held-out windows to {after_shown:+.1} % of {gap_shown:+.1} % (within the band ±{band:.1} %), though no candidate follows the windows one by one better than the model as it is{tie}", c.name())
+                } else {
+                    format!("{} lowers the held-out error by {:.0} % (penalty {:.0} % per parameter) and leaves {after_shown:+.1} % of the {gap_shown:+.1} % gap{tie}", c.name(), 100.0 * (1.0 - c.cv_sse / base.cv_sse.max(1e-300)), 100.0 * fit::LAMBDA_PER_PARAM)
+                };
+                (best_at, name, why)
             }
         }
         None if gap_before_pct.abs() <= band => (None, Verdict::None, format!("{the_gap} is {:+.1} %, within the noise band ±{band:.1} %, and no candidate predicts held-out windows more than {:.0} % better", shown1(gap_before_pct), 100.0 * STRONG_IMPROVEMENT)),

@@ -48,6 +48,8 @@ pub struct ShaftSide {
     pub gap_after_pct: f64,
     pub verdict: Verdict,
     pub verdict_effects: Vec<EffectKind>,
+    /// The fitted magnitudes of the side's verdict (its chosen candidate).
+    pub verdict_params: Vec<super::ParamReport>,
     pub verdict_reason: String,
     pub verdict_ties: Vec<EffectKind>,
     pub noise_band_pct: f64,
@@ -140,6 +142,7 @@ fn side(obs: &dyn Observer, adj: &Adjusted, compared: &str) -> (ShaftSide, Selec
         gap_after_pct: after,
         verdict: sel.verdict,
         verdict_effects: chosen,
+        verdict_params: sel.chosen.map(|i| sel.ranked[i].params.iter().map(param_report).collect()).unwrap_or_default(),
         verdict_reason: sel.reason.clone(),
         verdict_ties: sel.ties.clone(),
         noise_band_pct: sel.band_pct,
@@ -305,9 +308,9 @@ pub fn combined(data: &TripData, adj: &Adjusted, sp: &ShaftSplit, road: &Selecti
     let chosen = |sel: &Selection| sel.chosen.map(|i| sel.ranked[i].clone());
     let mut effects = Vec::new();
     let mut params = Vec::new();
-    for (_, side) in &sides {
+    for (sel, side) in &sides {
         effects.extend(side.verdict_effects.iter().cloned());
-        params.extend(side.effects.first().map(|r| r.params.clone()).unwrap_or_default());
+        params.extend(chosen(sel).map(|c| c.params.iter().map(param_report).collect::<Vec<_>>()).unwrap_or_default());
     }
     // Held out: fold k's windows (and steps) from the whole model with each
     // side's values fitted without fold k; one run per fold and one on all.

@@ -1,12 +1,14 @@
 //! The diagnosis on the shared real i3 trips, cross-validated
 //! (`ecoroute_lab::real_check`): `cargo run --release -p ecoroute-lab
-//! --example real_check [-- --battery-only]`. `--battery-only`: the added
-//! road effects leave the logged torque as it was.
+//! --example real_check [-- --battery-only | --no-torque]`. `--battery-only`:
+//! the added road effects leave the logged torque as it was; `--no-torque`:
+//! every log without its torque.
 use ecoroute_lab::real_check::{self, RealCase};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let battery_only = std::env::args().any(|a| a == "--battery-only");
-    let cases = real_check::run(&real_check::default_dir(), !battery_only)?;
+    let has = |flag: &str| std::env::args().any(|a| a == flag);
+    let torque = if has("--battery-only") { real_check::Torque::Unchanged } else if has("--no-torque") { real_check::Torque::Absent } else { real_check::Torque::Moves };
+    let cases = real_check::run(&real_check::default_dir(), torque)?;
     for c in &cases {
         println!(
             "{:<5} {:<8} cal {:<24} truth {:<18} {:>8} -> {:<18} {:>8} ties {:<30} gap {:+6.1} -> {:+6.1} band {:4.1} {}",
@@ -23,6 +25,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             c.band_pct,
             if c.identified() { "ok" } else if c.tied() { "tie" } else { "MISS" }
         );
+        if std::env::var("VERBOSE").is_ok() {
+            println!("      {}", c.reason);
+            for (n, m, after, score) in &c.candidates {
+                println!("      {n:<40} {m:<24} after {after:+6.1} score {score:.3}");
+            }
+        }
     }
     for kind in ["none", "added", "hvac"] {
         let of = || cases.iter().filter(|c| c.kind == kind);

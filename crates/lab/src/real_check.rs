@@ -57,6 +57,10 @@ pub struct RealCase {
     pub band_pct: f64,
     pub mean_ambient_c: Option<f64>,
     pub headline_effects: Vec<String>,
+    /// The best candidates: name, magnitudes, held-out gap after, score
+    /// relative to the model as it is.
+    pub candidates: Vec<(String, String, f64, f64)>,
+    pub reason: String,
 }
 
 impl RealCase {
@@ -178,17 +182,36 @@ fn case(kind: &'static str, d: &Diagnosis, adj: &Adjusted, cal: &[&str], truth: 
         band_pct: d.noise_band_pct,
         mean_ambient_c: d.mean_ambient_c,
         headline_effects: d.verdict_effects.iter().map(|e| e.name().to_string()).collect(),
+        candidates: d.effects.iter().take(6).map(|e| (e.name.clone(), e.params.iter().map(|p| format!("{:.3}", p.magnitude)).collect::<Vec<_>>().join("; "), e.heldout_gap_after_pct, e.score_rel)).collect(),
+        reason: d.verdict_reason.clone(),
     }
+}
+
+/// What the logs carry of the motor torque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Torque {
+    /// As logged; an added road effect moves it as it would a real car's.
+    Moves,
+    /// As logged; an added effect changes the battery power alone.
+    Unchanged,
+    /// Left out of every trip (a log without it: the whole-gap diagnosis).
+    Absent,
 }
 
 /// Every case of the check: effect-free and semi-synthetic trips with each
 /// summer trip held out, and the HVAC trips against five calibrations.
-/// `torque_too`: a road effect changes the logged torque as well.
-pub fn run(dir: &Path, torque_too: bool) -> Result<Vec<RealCase>> {
+pub fn run(dir: &Path, torque: Torque) -> Result<Vec<RealCase>> {
+    let torque_too = torque == Torque::Moves;
+    let strip = |(mut t, w): (MeasuredTrip, f64)| {
+        if torque == Torque::Absent {
+            t.motor_torque_nm = None;
+        }
+        (t, w)
+    };
     let spec = diagnosis::diagnosis_spec(&crate::presets::preset("i3-2014")?);
     let v = Vehicle::from_spec(&spec)?;
-    let base: Vec<(MeasuredTrip, f64)> = BASE_TRIPS.iter().map(|n| read(dir, n)).collect::<Result<_>>()?;
-    let hvac: Vec<(MeasuredTrip, f64)> = HVAC_TRIPS.iter().map(|n| read(dir, n)).collect::<Result<_>>()?;
+    let base: Vec<(MeasuredTrip, f64)> = BASE_TRIPS.iter().map(|n| read(dir, n).map(strip)).collect::<Result<_>>()?;
+    let hvac: Vec<(MeasuredTrip, f64)> = HVAC_TRIPS.iter().map(|n| read(dir, n).map(strip)).collect::<Result<_>>()?;
     let mut cases = Vec::new();
     let mut calibrations: Vec<(Vec<&str>, Adjusted)> = Vec::new();
     for k in 0..base.len() {

@@ -14,7 +14,7 @@ fn the_diagnosis_on_real_trips_it_was_not_calibrated_on() {
     if !dir.exists() {
         panic!("the shared i3 trips are missing: {}", dir.display());
     }
-    let cases = real_check::run(&dir, true).unwrap();
+    let cases = real_check::run(&dir, real_check::Torque::Moves).unwrap();
     let hvac = tally(cases.iter().filter(|c| c.kind == "hvac"));
     assert_eq!(hvac.n, 25);
     assert!(hvac.identified * 100 >= 80 * hvac.n, "real HVAC identified {} of {}", hvac.identified, hvac.n);
