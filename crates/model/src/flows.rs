@@ -59,7 +59,9 @@ pub struct State {
 }
 
 impl State {
-    pub(crate) fn new(soc_initial_pct: f64) -> State {
+    /// The state a route starts from (public for eco-routing, which runs
+    /// pieces of a route from the state a path arrives with).
+    pub fn new(soc_initial_pct: f64) -> State {
         State {
             soc_initial_pct,
             soc_pct: soc_initial_pct,

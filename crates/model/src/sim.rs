@@ -304,6 +304,37 @@ fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
     state.soc_pct
 }
 
+/// What [`run_from`] drove: time s, fuel J (starts included) and battery
+/// internal energy J, the ledger's totals of those rows.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Stepped {
+    pub time_s: f64,
+    pub fuel_j: f64,
+    pub battery_internal_j: f64,
+}
+
+/// Runs the powertrain over a route from a given state, which it leaves as
+/// the route's end left it: the same steps in the same order as `run`, so a
+/// route cut into pieces run one after the other from the carried state
+/// costs what the whole route costs (eco-routing costs a piece from the
+/// state a path arrives with, docs/routing.md). No ledger, trace or warnings.
+pub fn run_from(v: &Vehicle, route: &Route, state: &mut State) -> Stepped {
+    let mut warnings = Warnings::default();
+    let mut out = Stepped::default();
+    let e0 = state.e_int_j;
+    for_each_demand(v, route, |d, _| {
+        let f = match v.kind {
+            PowertrainKind::Bev => powertrain::bev::step(v, state, d, &mut warnings),
+            PowertrainKind::Conventional => powertrain::conventional::step(v, state, d, &mut warnings),
+            PowertrainKind::Phev => powertrain::phev::step(v, state, d, &mut warnings),
+        };
+        out.time_s += d.dt_s;
+        out.fuel_j += f.fuel * d.dt_s + f.start_j;
+    });
+    out.battery_internal_j = state.e_int_j - e0;
+    out
+}
+
 impl Run {
     #[inline(always)]
     /// `kin` = [start speed, end speed, acceleration, grade %] of the step.

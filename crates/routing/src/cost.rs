@@ -21,7 +21,7 @@
 
 use ecoroute_model::fuel::{ELECTRICITY_GHG_WTW_G_PER_KWH, ELECTRICITY_PEU_WTW_KWH_PER_KWH};
 use ecoroute_model::model::Form;
-use ecoroute_model::sim::Summary;
+use ecoroute_model::sim::{run_from, State, Summary};
 use ecoroute_model::units::{J_PER_KWH, MPS_PER_KPH};
 use ecoroute_model::vehicle::{PowertrainKind, Vehicle};
 use ecoroute_model::{simulate, Node, Result, Route, SimOptions};
@@ -112,6 +112,13 @@ fn piece(net: &Network, a: Option<usize>, b: Option<usize>, out: &mut Vec<Node>)
     }
 }
 
+/// The nodes of one piece: `None` for the trip's start (a) or end (b).
+pub fn piece_nodes(net: &Network, a: Option<usize>, b: Option<usize>) -> Vec<Node> {
+    let mut nodes = Vec::with_capacity(6);
+    piece(net, a, b, &mut nodes);
+    nodes
+}
+
 /// The route of a path of edges: its pieces' nodes, concatenated.
 pub fn route_of(net: &Network, edges: &[usize], name: &str) -> Result<Route> {
     let mut nodes = Vec::with_capacity(edges.len() * 5 + 2);
@@ -123,6 +130,25 @@ pub fn route_of(net: &Network, edges: &[usize], name: &str) -> Result<Route> {
     Route::new(name, nodes)
 }
 
+/// What a piece drives: time s, fuel kJ and battery internal energy kJ,
+/// which add up over pieces.
+pub type Raw = [f64; 3];
+
+/// Which linear form of a PHEV's energy a cost vector uses. A route's
+/// energy in the default form is its fuel plus E/η where its net battery
+/// energy E ≥ 0, and its SOC-corrected fuel (F + k_soc·E) where the route
+/// charged the battery (`sim::Summary::energy_kj`): the lesser of the two
+/// linear forms whenever k_soc ≥ 1/η, so the least of it over all paths is
+/// the lesser of two additive searches' (`plan`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Branch {
+    /// Fuel + E/η (a BEV: E/η; a conventional car: fuel; the thesis form's
+    /// PHEV: F + k_soc·E, its only form).
+    Depleting,
+    /// A default-form PHEV's F + k_soc·E, GHG and PEU on the fuel side.
+    Charged,
+}
+
 /// The search's cost of a simulated piece: time, and energy, GHG and PEU
 /// linear in the piece's fuel and battery energy so that they add up over
 /// pieces. A BEV's energy is its battery's internal energy through the
@@ -131,33 +157,77 @@ pub fn route_of(net: &Network, edges: &[usize], name: &str) -> Result<Route> {
 /// default form) or its SOC-corrected fuel (the thesis form), as
 /// `sim::Summary::energy_kj` charges a route that depleted the battery.
 pub fn linear_cost(v: &Vehicle, s: &Summary) -> Cost {
+    linear(v, &[s.time_s, s.fuel_kj, s.battery_internal_net_kj], Branch::Depleting)
+}
+
+/// A piece's (or a sum of pieces') cost vector in one linear form.
+pub fn linear(v: &Vehicle, r: &Raw, branch: Branch) -> Cost {
+    let [time_s, fuel_kj, e_int_kj] = *r;
     let eta = v.battery.as_ref().map_or(1.0, |b| b.charger_efficiency);
     let (fuel, grid) = match v.kind {
-        PowertrainKind::Conventional => (s.fuel_kj, 0.0),
-        PowertrainKind::Bev => (0.0, s.battery_internal_net_kj / eta),
-        PowertrainKind::Phev if v.model.form == Form::Thesis => (s.fuel_kj + v.k_soc * s.battery_internal_net_kj, 0.0),
-        PowertrainKind::Phev => (s.fuel_kj, s.battery_internal_net_kj / eta),
+        PowertrainKind::Conventional => (fuel_kj, 0.0),
+        PowertrainKind::Bev => (0.0, e_int_kj / eta),
+        PowertrainKind::Phev if v.model.form == Form::Thesis || branch == Branch::Charged => (fuel_kj + v.k_soc * e_int_kj, 0.0),
+        PowertrainKind::Phev => (fuel_kj, e_int_kj / eta),
     };
     let fp = v.fuel().map(|f| f.properties());
     let kwh = 1000.0 / J_PER_KWH;
     let ghg = fp.map_or(0.0, |p| p.ghg_wtw_g_per_kwh * fuel * kwh) + ELECTRICITY_GHG_WTW_G_PER_KWH * grid * kwh;
     let peu = fp.map_or(0.0, |p| p.peu_wtw_kwh_per_kwh * fuel * kwh) + ELECTRICITY_PEU_WTW_KWH_PER_KWH * grid * kwh;
-    [s.time_s, fuel + grid, ghg, peu]
+    [time_s, fuel + grid, ghg, peu]
+}
+
+/// Whether a vehicle's energy has the two linear forms of [`Branch`].
+pub fn has_charged_branch(v: &Vehicle) -> bool {
+    v.kind == PowertrainKind::Phev && v.model.form == Form::Default
+}
+
+/// The cost of a whole path from its summed pieces, in the form the
+/// whole route's summary uses (a default-form PHEV route that charged its
+/// battery: [`Branch::Charged`]).
+pub fn path_cost(v: &Vehicle, r: &Raw) -> Cost {
+    linear(v, r, if has_charged_branch(v) && r[2] < 0.0 { Branch::Charged } else { Branch::Depleting })
+}
+
+/// The pieces of a path (start, each transition, end) each simulated from
+/// the state the path really arrives with: the powertrain state carried
+/// from the route's start, as the whole route's simulation carries it
+/// (gear, throttle memory, the PHEV's mode and its timer, the SOC). Their
+/// sum is the whole route's time, fuel and battery energy.
+pub fn carried_pieces(v: &Vehicle, net: &Network, edges: &[usize]) -> Result<Vec<Raw>> {
+    let mut st = State::new(v.battery.as_ref().map_or(0.0, |b| b.soc_initial_pct));
+    let mut out = Vec::with_capacity(edges.len() + 1);
+    let mut run = |a: Option<usize>, b: Option<usize>| -> Result<()> {
+        let s = run_from(v, &Route::new("piece", piece_nodes(net, a, b))?, &mut st);
+        out.push([s.time_s, s.fuel_j / 1000.0, s.battery_internal_j / 1000.0]);
+        Ok(())
+    };
+    run(None, edges.first().copied())?;
+    for w in edges.windows(2) {
+        run(Some(w[0]), Some(w[1]))?;
+    }
+    run(edges.last().copied(), None)?;
+    Ok(out)
 }
 
 /// Every piece of a network simulated for one vehicle: the transitions as
-/// the graph's arcs, and each edge's start and end pieces.
+/// the graph's arcs, and each edge's start and end pieces, in one linear
+/// form; a default-form PHEV also has them in the charged form.
 #[derive(Debug, Clone)]
 pub struct Costs {
     /// Arcs between edges (states are edge indices); no starts or ends.
     pub graph: Graph,
     pub start: Vec<Cost>,
     pub end: Vec<Cost>,
+    pub branch: Branch,
+    /// The same pieces in [`Branch::Charged`] (a default-form PHEV).
+    pub charged: Option<Box<Costs>>,
 }
 
-fn sim_cost(v: &Vehicle, nodes: Vec<Node>) -> Result<Cost> {
+fn sim_raw(v: &Vehicle, nodes: Vec<Node>) -> Result<Raw> {
     let opts = SimOptions { soc_initial_pct: None, charge_balance: false, record_trace: false };
-    Ok(linear_cost(v, &simulate(v, &Route::new("piece", nodes)?, &opts)?.summary))
+    let s = simulate(v, &Route::new("piece", nodes)?, &opts)?.summary;
+    Ok([s.time_s, s.fuel_kj, s.battery_internal_net_kj])
 }
 
 /// The lead-in before a piece of a car with an engine, s (at least the
@@ -171,11 +241,10 @@ pub const LEAD_IN_S: f64 = 10.0;
 /// carries from one node to the next (the gear, the throttle of the two
 /// previous nodes, the PHEV's mode timer: a route begins with t_delay in CD,
 /// 3.4.4.3, and without it no piece, being shorter, could leave CD).
-fn piece_cost(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) -> Result<Cost> {
-    let mut nodes = Vec::with_capacity(6);
-    piece(net, a, b, &mut nodes);
+fn piece_raw(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) -> Result<Raw> {
+    let nodes = piece_nodes(net, a, b);
     if v.kind == PowertrainKind::Bev {
-        return sim_cost(v, nodes);
+        return sim_raw(v, nodes);
     }
     let delay = v.control.as_ref().map_or(0.0, |c| c.t_delay_s).max(LEAD_IN_S);
     let u = nodes[0].speed_mps;
@@ -188,13 +257,13 @@ fn piece_cost(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) ->
     let mut whole = warm.clone();
     whole.pop();
     whole.extend(nodes.iter().map(|n| Node { distance_m: n.distance_m + lead, ..*n }));
-    let (w, p) = (sim_cost(v, warm)?, sim_cost(v, whole)?);
-    Ok([p[0] - w[0], p[1] - w[1], p[2] - w[2], p[3] - w[3]])
+    let (w, p) = (sim_raw(v, warm)?, sim_raw(v, whole)?);
+    Ok([p[0] - w[0], p[1] - w[1], p[2] - w[2]])
 }
 
 impl Costs {
     /// Simulates every piece of `net` for `v` (each from the vehicle's
-    /// initial SOC, in its first PHEV mode: docs/routing.md).
+    /// initial SOC, its mode timer elapsed: docs/routing.md).
     pub fn new(net: &Network, v: &Vehicle) -> Result<Costs> {
         let out = net.out_edges();
         let mut arcs = Vec::with_capacity(net.edges.len());
@@ -202,13 +271,22 @@ impl Costs {
         for (a, e) in net.edges.iter().enumerate() {
             let mut list = Vec::with_capacity(out[e.to].len());
             for &b in &out[e.to] {
-                list.push((b, piece_cost(v, net, Some(a), Some(b))?));
+                list.push((b, piece_raw(v, net, Some(a), Some(b))?));
             }
             arcs.push(list);
-            start.push(piece_cost(v, net, None, Some(a))?);
-            end.push(piece_cost(v, net, Some(a), None)?);
+            start.push(piece_raw(v, net, None, Some(a))?);
+            end.push(piece_raw(v, net, Some(a), None)?);
         }
-        Ok(Costs { graph: Graph { arcs, starts: Vec::new(), ends: Vec::new() }, start, end })
+        let form = |branch: Branch| {
+            let lin = |r: &Raw| linear(v, r, branch);
+            let arcs = arcs.iter().map(|l| l.iter().map(|(b, r)| (*b, lin(r))).collect()).collect();
+            Costs { graph: Graph { arcs, starts: Vec::new(), ends: Vec::new() }, start: start.iter().map(lin).collect(), end: end.iter().map(lin).collect(), branch, charged: None }
+        };
+        let mut costs = form(Branch::Depleting);
+        if has_charged_branch(v) {
+            costs.charged = Some(Box::new(form(Branch::Charged)));
+        }
+        Ok(costs)
     }
 
     /// The graph from one vertex to another.
@@ -249,11 +327,29 @@ mod tests {
         assert_eq!(r.nodes.last().unwrap().speed_mps, 0.0);
         assert!((r.total_distance_m() - 400.0).abs() < 1e-9);
         let v = Vehicle::from_spec(&ecoroute_model::presets::preset("camaro-bev").unwrap()).unwrap();
-        let pieces = [piece_cost(&v, &n, None, Some(0)).unwrap(), piece_cost(&v, &n, Some(0), Some(1)).unwrap(), piece_cost(&v, &n, Some(1), None).unwrap()];
+        let pieces: Vec<Cost> = [(None, Some(0)), (Some(0), Some(1)), (Some(1), None)].iter().map(|&(a, b)| linear(&v, &piece_raw(&v, &n, a, b).unwrap(), Branch::Depleting)).collect();
         let whole = simulate(&v, &r, &SimOptions::default()).unwrap().summary;
         let t: f64 = pieces.iter().map(|c| c[0]).sum();
         assert!((t - whole.time_s).abs() < 1e-9, "{t} vs {}", whole.time_s);
         let e: f64 = pieces.iter().map(|c| c[1]).sum();
         assert!((e - whole.energy_kj).abs() < 0.01 * whole.energy_kj, "{e} vs {}", whole.energy_kj);
+    }
+
+    #[test]
+    fn carried_pieces_add_up_to_the_whole_route() {
+        let n = net(false, [0, 0], 10.0);
+        let r = route_of(&n, &[0, 1], "p").unwrap();
+        for id in ["camaro-phev", "volt-2012", "camaro-conv", "camaro-bev"] {
+            let v = Vehicle::from_spec(&ecoroute_model::presets::preset(id).unwrap()).unwrap();
+            let whole = simulate(&v, &r, &SimOptions::default()).unwrap().summary;
+            let p = carried_pieces(&v, &n, &[0, 1]).unwrap();
+            assert_eq!(p.len(), 3);
+            let s: Vec<f64> = (0..3).map(|i| p.iter().map(|x| x[i]).sum()).collect();
+            for (got, want) in s.iter().zip([whole.time_s, whole.fuel_kj, whole.battery_internal_net_kj]) {
+                assert!((got - want).abs() < 1e-9 * (1.0 + want.abs()), "{id}: {s:?} vs {whole:?}");
+            }
+            let c = path_cost(&v, &[s[0], s[1], s[2]]);
+            assert!((c[1] - whole.energy_kj).abs() < 1e-9 * (1.0 + whole.energy_kj.abs()), "{id}: {} vs {}", c[1], whole.energy_kj);
+        }
     }
 }

@@ -1,8 +1,9 @@
-//! The routes found on downtown Denver: the search's estimate agrees with
-//! the whole route's simulation within 3 % for a BEV and a conventional
-//! car on many random origin–destination pairs (the PHEV's agreement is
-//! printed: `-- --nocapture`); the time always agrees; the least-energy
-//! route is the least of the Pareto set and the fastest its first.
+//! The routes found on downtown Denver: the search's estimate of the
+//! fastest, least and weighted routes agrees with the whole route's
+//! simulation within 3 % for a BEV, a conventional car and both PHEVs on
+//! many random origin–destination pairs, and so do the Pareto routes';
+//! the time always agrees; the least-energy route is the least of the
+//! Pareto set and the fastest its first.
 
 use ecoroute_model::rank::Objective;
 use ecoroute_model::{presets, Vehicle};
@@ -25,11 +26,10 @@ fn pairs(n: usize, count: usize) -> Vec<(usize, usize)> {
 #[test]
 fn estimates_agree_with_the_simulation_within_3_pct() {
     let net = ecoroute_io::network::parse("denver.json", DENVER).unwrap();
-    for id in ["camaro-bev", "camaro-conv", "camaro-phev"] {
+    for id in ["camaro-bev", "camaro-conv", "camaro-phev", "volt-2012"] {
         let v = Vehicle::from_spec(&presets::preset(id).unwrap()).unwrap();
         let costs = Costs::new(&net, &v).unwrap();
-        let phev = id == "camaro-phev";
-        let (mut n, mut worst, mut deltas) = (0, 0.0f64, Vec::new());
+                let (mut n, mut within, mut worst, mut deltas) = (0, 0, 0.0f64, Vec::new());
         for (i, (a, b)) in pairs(net.vertices.len(), 40).into_iter().enumerate() {
             let r = Request { origin: a, destination: b, weight: 0.5, objective: Objective::Energy, pareto: i % 8 == 0, max_labels: MAX_LABELS };
             let p = match plan(&net, &costs, &v, &r) {
@@ -40,9 +40,10 @@ fn estimates_agree_with_the_simulation_within_3_pct() {
             for f in [&p.fastest, &p.least, &p.weighted].into_iter().chain(&p.pareto) {
                 let d = f.energy_delta_pct();
                 deltas.push(d.abs());
-                assert!(phev || d.abs() < 3.0, "{id} {a}->{b} {}: simulated {} kJ, estimate {} kJ ({d:.2} %)", f.kind, f.result.summary.energy_kj, f.estimate[1]);
+                assert!(d.abs() < 3.0, "{id} {a}->{b} {}: simulated {} kJ, estimate {} kJ ({d:.2} %)", f.kind, f.result.summary.energy_kj, f.estimate[1]);
                 assert!((f.result.summary.time_s - f.estimate[0]).abs() < 1e-6 * f.estimate[0], "{id}: time");
                 worst = worst.max(d.abs());
+                within += usize::from(d.abs() < 3.0);
                 n += 1;
             }
             assert!(p.least.estimate[1] <= p.fastest.estimate[1] + 1e-9 && p.fastest.estimate[0] <= p.least.estimate[0] + 1e-9);
@@ -52,11 +53,8 @@ fn estimates_agree_with_the_simulation_within_3_pct() {
             }
         }
         deltas.sort_by(f64::total_cmp);
-        let within = deltas.iter().filter(|d| **d < 3.0).count();
-        eprintln!("{id}: {n} routes, median |Δ| {:.3} %, worst {worst:.3} %, {within} within 3 %", deltas[n / 2]);
-        // The PHEV's costs are path dependent (docs/routing.md, "PHEV"):
-        // its agreement is measured and printed, not asserted.
-        assert!(phev || within == n);
+        eprintln!("{id}: {n} routes, median |Δ| {:.3} % , worst {worst:.3} %, {within} within 3 %", deltas[deltas.len() / 2]);
+        assert_eq!(within, n, "{id}");
         assert!(n > 60, "{id}: {n} routes");
     }
 }
