@@ -8,12 +8,13 @@
 //!   a minor one, and at a turn of more than [`STOP_TURN_DEG`] (a U-turn);
 //! - at most [`TURN_SPEED_MPS`] at a turn of more than [`SLOW_TURN_DEG`]
 //!   (the heading a arrives with against the heading b leaves with);
-//! - otherwise the lower of the two posted speeds.
+//! - otherwise the lower of the two edges' middle speeds ([`middle_speed`]:
+//!   the posted speed, lower on an edge too short to reach it from rest).
 //!
 //! The speed changes at [`ACCEL_MPS2`] and [`DECEL_MPS2`] next to the
-//! vertex, or over the whole half-edge when that is too short. The trip
+//! vertex; the middle speed keeps every change within them. The trip
 //! starts and ends at rest. Cutting every edge at its middle, where the
-//! speed is always the posted one, makes the pieces independent: a start
+//! speed is always the edge's middle speed, makes the pieces independent: a start
 //! piece (rest → middle of the first edge), one transition piece per pair
 //! of consecutive edges (middle of a → vertex → middle of b) and an end
 //! piece (middle of the last edge → rest). The route of a path is the
@@ -46,6 +47,16 @@ pub fn turn_deg(net: &Network, a: usize, b: usize) -> f64 {
     d.min(360.0 - d)
 }
 
+/// The speed at the middle of edge e, m/s: its posted speed, or on an edge
+/// too short to reach that from rest at [`ACCEL_MPS2`] within half its
+/// length, the speed it does reach. Every speed change of a piece then
+/// stays within [`ACCEL_MPS2`] (and [`DECEL_MPS2`], which is larger), even
+/// from a stop onto a short edge.
+pub fn middle_speed(net: &Network, e: usize) -> f64 {
+    let e = &net.edges[e];
+    e.speed_mps.min((ACCEL_MPS2 * e.length_m).sqrt())
+}
+
 /// The speed at the vertex between edges a and b (the module's rule), m/s.
 pub fn junction_speed(net: &Network, a: usize, b: usize) -> f64 {
     let (ea, eb) = (&net.edges[a], &net.edges[b]);
@@ -53,7 +64,7 @@ pub fn junction_speed(net: &Network, a: usize, b: usize) -> f64 {
     if net.vertices[ea.to].stop || net.is_major(a) != net.is_major(b) || turn > STOP_TURN_DEG {
         return 0.0;
     }
-    let v = ea.speed_mps.min(eb.speed_mps);
+    let v = middle_speed(net, a).min(middle_speed(net, b));
     if turn > SLOW_TURN_DEG {
         v.min(TURN_SPEED_MPS)
     } else {
@@ -62,9 +73,9 @@ pub fn junction_speed(net: &Network, a: usize, b: usize) -> f64 {
 }
 
 /// Nodes (distance from the piece's start, speed) of edge e's second half,
-/// from its posted speed at the middle to `j` at its end.
+/// from its middle speed to `j` at its end.
 fn exit_half(net: &Network, e: usize, j: f64, out: &mut Vec<Node>, x0: f64) {
-    let (half, v, g) = (0.5 * net.edges[e].length_m, net.edges[e].speed_mps, net.edges[e].grade_pct);
+    let (half, v, g) = (0.5 * net.edges[e].length_m, middle_speed(net, e), net.edges[e].grade_pct);
     let d = (v * v - j * j) / (2.0 * DECEL_MPS2);
     push(out, x0, v, g);
     if d > 1e-9 && d < half - 1e-9 {
@@ -74,10 +85,10 @@ fn exit_half(net: &Network, e: usize, j: f64, out: &mut Vec<Node>, x0: f64) {
     push(out, x0 + half, j, g);
 }
 
-/// Nodes of edge e's first half, from `j` at its start to its posted speed
-/// at the middle (the start node is the caller's).
+/// Nodes of edge e's first half, from `j` at its start to its middle speed
+/// (the start node is the caller's).
 fn entry_half(net: &Network, e: usize, j: f64, out: &mut Vec<Node>, x0: f64) {
-    let (half, v, g) = (0.5 * net.edges[e].length_m, net.edges[e].speed_mps, net.edges[e].grade_pct);
+    let (half, v, g) = (0.5 * net.edges[e].length_m, middle_speed(net, e), net.edges[e].grade_pct);
     let d = (v * v - j * j) / (2.0 * ACCEL_MPS2);
     if d > 1e-9 && d < half - 1e-9 {
         push(out, x0 + d, v, g);
