@@ -22,6 +22,8 @@ fn json_has_three_simulated_routes_with_their_estimates() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["from"]["vertex"], 0);
     assert!(v["from"]["snapped_m"].as_f64().unwrap() < 20.0);
+    // The road is never farther than the vertex the point snaps to.
+    assert!(v["from"]["road_m"].as_f64().unwrap() <= v["from"]["snapped_m"].as_f64().unwrap() + 1e-9);
     assert!(v["attribution"].as_str().unwrap().contains("OpenStreetMap contributors"));
     for k in ["fastest", "least", "weighted"] {
         let r = &v[k];
@@ -88,7 +90,7 @@ fn bad_requests_say_what_is_wrong() {
         (&["--network", NET, "--from", "0"][..], 2, "--to LON,LAT|VERTEX is required"),
         (&["--network", NET, "--from", "0", "--to", "north"][..], 2, "--to: expected LON,LAT in degrees or a vertex id, got `north`"),
         (&["--network", NET, "--from", "0", "--to", "-104.9,95"][..], 2, "latitude within ±90"),
-        (&["--network", NET, "--from", "0", "--to", "-105.5,39.74"][..], 1, "outside the network"),
+        (&["--network", NET, "--from", "0", "--to", "-105.5,39.74"][..], 1, "m from the nearest road of downtown-denver (more than 500 m): outside the network"),
         (&["--network", NET, "--from", "0", "--to", "99999"][..], 1, "vertex 99999 is not in downtown-denver (vertices 0 to 481)"),
         (&["--network", NET, "--from", "3", "--to", "3"][..], 1, "the origin and the destination are the same vertex (3)"),
         (&["--network", NET, "--from", "0", "--to", "1", "--weight", "2"][..], 1, "expected a number from 0 (fastest) to 1"),

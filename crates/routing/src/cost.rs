@@ -59,7 +59,7 @@ pub fn middle_speed(net: &Network, e: usize) -> f64 {
 
 /// The speed at the vertex between edges a and b (the module's rule), m/s.
 pub fn junction_speed(net: &Network, a: usize, b: usize) -> f64 {
-    let (ea, eb) = (&net.edges[a], &net.edges[b]);
+    let ea = &net.edges[a];
     let turn = turn_deg(net, a, b);
     if net.vertices[ea.to].stop || net.is_major(a) != net.is_major(b) || turn > STOP_TURN_DEG {
         return 0.0;

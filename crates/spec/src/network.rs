@@ -118,6 +118,36 @@ impl Network {
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
+
+    /// The edge nearest to a point by its drawn line (the vertices and the
+    /// geometry between them): (edge, distance m, the share 0..=1 of the
+    /// line's length from `from` to the point's foot). Equirectangular about
+    /// the point's latitude, as [`Network::nearest_vertex`].
+    pub fn nearest_edge(&self, lon_deg: f64, lat_deg: f64) -> Option<(usize, f64, f64)> {
+        let k = lat_deg.to_radians().cos();
+        // Local metres east and north of the point.
+        let xy = |lon: f64, lat: f64| [EARTH_RADIUS_M * (lon - lon_deg).to_radians() * k, EARTH_RADIUS_M * (lat - lat_deg).to_radians()];
+        let mut best: Option<(usize, f64, f64)> = None;
+        for (i, e) in self.edges.iter().enumerate() {
+            let (a, b) = (&self.vertices[e.from], &self.vertices[e.to]);
+            let pts: Vec<[f64; 2]> = std::iter::once([a.lon_deg, a.lat_deg]).chain(e.geometry.iter().copied()).chain(std::iter::once([b.lon_deg, b.lat_deg])).map(|p| xy(p[0], p[1])).collect();
+            let (mut along, mut total, mut foot) = (0.0, 0.0, (f64::INFINITY, 0.0));
+            for w in pts.windows(2) {
+                let (d, l) = ([w[1][0] - w[0][0], w[1][1] - w[0][1]], (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+                let t = if l > 0.0 { (-(w[0][0] * d[0] + w[0][1] * d[1]) / (l * l)).clamp(0.0, 1.0) } else { 0.0 };
+                let dist = (w[0][0] + t * d[0]).hypot(w[0][1] + t * d[1]);
+                if dist < foot.0 {
+                    foot = (dist, along + t * l);
+                }
+                along += l;
+                total = along;
+            }
+            if best.map_or(true, |b| foot.0 < b.1) {
+                best = Some((i, foot.0, if total > 0.0 { foot.1 / total } else { 0.0 }));
+            }
+        }
+        best
+    }
 }
 
 /// Mean Earth radius, m (IUGG).
@@ -138,6 +168,9 @@ mod tests {
         let mut n = net();
         assert!(n.validate("f").is_ok());
         assert_eq!(n.nearest_vertex(0.0009, 0.0).map(|p| p.0), Some(1));
+        // 0.0003° north of the line at a quarter of its length: 33.4 m.
+        let (e, d, t) = n.nearest_edge(0.00025, 0.0003).unwrap();
+        assert!(e == 0 && (d - 33.36).abs() < 0.05 && (t - 0.25).abs() < 1e-9, "{e} {d} {t}");
         assert!(n.is_major(0));
         n.edges[1].to = 7;
         assert_eq!(n.validate("f").unwrap_err().to_string(), "f: field `edge 1: from/to`: vertex 1 -> 7 but the network has 2 vertices");

@@ -337,7 +337,7 @@ pub(crate) const ROUTE: Command = Command {
     flags: &[
         Flag { name: "network", value: "FILE", help: "the road network (ecoroute-network/1 JSON, e.g. routes/networks/denver.json)" },
         Flag { name: "compass", value: "DIR", help: "a RouteE Compass dataset folder instead of --network" },
-        Flag { name: "from", value: "LON,LAT|VERTEX", help: "the origin: a point (snapped to the nearest vertex) or a vertex id" },
+        Flag { name: "from", value: "LON,LAT|VERTEX", help: "the origin: a point (snapped to the nearest road within 500 m, then to its nearer end vertex) or a vertex id" },
         Flag { name: "to", value: "LON,LAT|VERTEX", help: "the destination, as --from" },
         VEHICLE,
         Flag { name: "weight", value: "W", help: "the weighted route: 0 is the fastest, 1 the least energy (default 0.5)" },

@@ -6,7 +6,7 @@ use ecoroute::routing::cost::Costs;
 use ecoroute::routing::plan::{plan, Found, Request, MAX_LABELS};
 use ecoroute_spec::network::Network;
 
-/// How far a point may be from the nearest vertex, m.
+/// How far a point may be from the nearest road, m.
 const MAX_SNAP_M: f64 = 500.0;
 
 fn gunzip(path: &str) -> Result<String, Failure> {
@@ -49,9 +49,11 @@ fn load_network(a: &RouteArgs) -> Result<Network, Failure> {
     }
 }
 
-/// A vertex id or a point `LON,LAT` snapped to the nearest vertex: (vertex,
-/// distance from the point, m; 0 for an id).
-fn endpoint(net: &Network, flag: &str, value: Option<&String>) -> Result<(usize, f64), Failure> {
+/// A vertex id, or a point `LON,LAT` snapped to the nearest road (edge,
+/// by its drawn line) within [`MAX_SNAP_M`] and then to that edge's end
+/// nearer along it (the searches run from and to vertices): (vertex,
+/// distance from the point to the vertex, to the road, m; 0 for an id).
+fn endpoint(net: &Network, flag: &str, value: Option<&String>) -> Result<(usize, f64, f64), Failure> {
     let s = value.ok_or_else(|| Failure::Usage(format!("--{flag} LON,LAT|VERTEX is required")))?;
     if let Some((lon, lat)) = s.split_once(',') {
         let (Ok(lon), Ok(lat)) = (lon.trim().parse::<f64>(), lat.trim().parse::<f64>()) else {
@@ -60,17 +62,21 @@ fn endpoint(net: &Network, flag: &str, value: Option<&String>) -> Result<(usize,
         if !(lon.is_finite() && lat.is_finite() && lon.abs() <= 180.0 && lat.abs() <= 90.0) {
             return Err(Failure::Usage(format!("--{flag}: longitude must be within ±180 and latitude within ±90 degrees, got `{s}`")));
         }
-        let (v, d) = net.nearest_vertex(lon, lat).ok_or_else(|| Error::input(&net.name, "the network has no vertices"))?;
-        if d > MAX_SNAP_M {
-            return Err(Error::field("route", flag, format!("the point {lon},{lat} is {d:.0} m from the nearest vertex of {} (more than {MAX_SNAP_M:.0} m): outside the network", net.name)).into());
+        let (e, road, t) = net.nearest_edge(lon, lat).ok_or_else(|| Error::input(&net.name, "the network has no roads"))?;
+        if road > MAX_SNAP_M {
+            return Err(Error::field("route", flag, format!("the point {lon},{lat} is {road:.0} m from the nearest road of {} (more than {MAX_SNAP_M:.0} m): outside the network", net.name)).into());
         }
-        return Ok((v, d));
+        let v = if t < 0.5 { net.edges[e].from } else { net.edges[e].to };
+        let x = &net.vertices[v];
+        let k = lat.to_radians().cos();
+        let d = ecoroute_spec::network::EARTH_RADIUS_M * ((x.lon_deg - lon).to_radians() * k).hypot((x.lat_deg - lat).to_radians());
+        return Ok((v, d, road));
     }
     let v: usize = s.trim().parse().map_err(|_| Failure::Usage(format!("--{flag}: expected LON,LAT in degrees or a vertex id, got `{s}`")))?;
     if v >= net.vertices.len() {
         return Err(Error::field("route", flag, format!("vertex {v} is not in {} (vertices 0 to {})", net.name, net.vertices.len().saturating_sub(1))).into());
     }
-    Ok((v, 0.0))
+    Ok((v, 0.0, 0.0))
 }
 
 /// The drawing of a found route: each edge's geometry between its vertices.
@@ -107,8 +113,8 @@ fn print_found(v: &Vehicle, title: &str, f: &Found) {
 
 pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
     let net = load_network(a)?;
-    let (from, from_m) = endpoint(&net, "from", a.from.as_ref())?;
-    let (to, to_m) = endpoint(&net, "to", a.to.as_ref())?;
+    let (from, from_m, from_road_m) = endpoint(&net, "from", a.from.as_ref())?;
+    let (to, to_m, to_road_m) = endpoint(&net, "to", a.to.as_ref())?;
     let v = vehicle(&a.vehicle)?;
     let weight = a.weight.unwrap_or(0.5);
     let max_labels = match a.max_labels {
@@ -122,14 +128,14 @@ pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
     let objective = serde_json::to_value(a.objective).expect("serializable");
     let objective = objective.as_str().unwrap_or("");
     if a.json {
-        let point = |x: usize, d: f64| serde_json::json!({ "vertex": x, "lon": net.vertices[x].lon_deg, "lat": net.vertices[x].lat_deg, "snapped_m": d });
+        let point = |x: usize, d: f64, road: f64| serde_json::json!({ "vertex": x, "lon": net.vertices[x].lon_deg, "lat": net.vertices[x].lat_deg, "snapped_m": d, "road_m": road });
         let doc = serde_json::json!({
             "vehicle": v.id,
             "model": v.model.describe(),
             "network": net.name,
             "attribution": net.attribution,
-            "from": point(from, from_m),
-            "to": point(to, to_m),
+            "from": point(from, from_m, from_road_m),
+            "to": point(to, to_m, to_road_m),
             "weight": weight,
             "objective": objective,
             "scales": { "time_s": p.time_scale_s, "objective": p.objective_scale },
@@ -142,7 +148,7 @@ pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
         return Ok(());
     }
     say!("{} on {} ({}), model: {}", v.name, net.name, net.attribution, v.model.describe());
-    say!("from vertex {from} ({:.0} m from the point) to vertex {to} ({:.0} m); weight {weight}, objective {objective}; scales: time {:.0} s, {objective} {:.4}", from_m, to_m, p.time_scale_s, p.objective_scale);
+    say!("from vertex {from} ({:.0} m from the point, {:.0} m from its road) to vertex {to} ({:.0} m, {:.0} m); weight {weight}, objective {objective}; scales: time {:.0} s, {objective} {:.4}", from_m, from_road_m, to_m, to_road_m, p.time_scale_s, p.objective_scale);
     print_found(&v, "fastest", &p.fastest);
     print_found(&v, &format!("least {objective}"), &p.least);
     print_found(&v, &format!("weighted ({weight})"), &p.weighted);
