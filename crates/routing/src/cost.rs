@@ -28,6 +28,9 @@ use ecoroute_model::vehicle::{PowertrainKind, Vehicle};
 use ecoroute_model::{simulate, Node, Result, Route, SimOptions};
 use ecoroute_spec::network::Network;
 
+use std::borrow::Cow;
+use std::collections::HashMap;
+
 use crate::graph::{Cost, Graph};
 
 /// Acceleration after a slower vertex, m/s².
@@ -227,12 +230,14 @@ pub fn carried_pieces(v: &Vehicle, net: &Network, edges: &[usize]) -> Result<Vec
 #[derive(Debug, Clone)]
 pub struct Costs {
     /// Arcs between edges (states are edge indices); no starts or ends.
-    pub graph: Graph,
+    pub graph: Graph<'static>,
     pub start: Vec<Cost>,
     pub end: Vec<Cost>,
     pub branch: Branch,
     /// The same pieces in [`Branch::Charged`] (a default-form PHEV).
     pub charged: Option<Box<Costs>>,
+    /// How many distinct pieces were simulated.
+    pub simulated: usize,
 }
 
 fn sim_raw(v: &Vehicle, nodes: Vec<Node>) -> Result<Raw> {
@@ -252,8 +257,7 @@ pub const LEAD_IN_S: f64 = 10.0;
 /// carries from one node to the next (the gear, the throttle of the two
 /// previous nodes, the PHEV's mode timer: a route begins with t_delay in CD,
 /// 3.4.4.3, and without it no piece, being shorter, could leave CD).
-fn piece_raw(v: &Vehicle, net: &Network, a: Option<usize>, b: Option<usize>) -> Result<Raw> {
-    let nodes = piece_nodes(net, a, b);
+fn piece_raw(v: &Vehicle, nodes: Vec<Node>) -> Result<Raw> {
     if v.kind == PowertrainKind::Bev {
         return sim_raw(v, nodes);
     }
@@ -277,21 +281,35 @@ impl Costs {
     /// initial SOC, its mode timer elapsed: docs/routing.md).
     pub fn new(net: &Network, v: &Vehicle) -> Result<Costs> {
         let out = net.out_edges();
+        // Pieces with the same nodes cost the same: each is simulated once
+        // (a regular network repeats them; a real one mostly does not).
+        let mut seen: HashMap<Vec<u64>, Raw> = HashMap::new();
+        let mut raw = |a: Option<usize>, b: Option<usize>| -> Result<Raw> {
+            let nodes = piece_nodes(net, a, b);
+            let key: Vec<u64> = nodes.iter().flat_map(|n| [n.distance_m.to_bits(), n.speed_mps.to_bits(), n.grade_pct.to_bits()]).collect();
+            if let Some(r) = seen.get(&key) {
+                return Ok(*r);
+            }
+            let r = piece_raw(v, nodes)?;
+            seen.insert(key, r);
+            Ok(r)
+        };
         let mut arcs = Vec::with_capacity(net.edges.len());
         let (mut start, mut end) = (Vec::with_capacity(net.edges.len()), Vec::with_capacity(net.edges.len()));
         for (a, e) in net.edges.iter().enumerate() {
             let mut list = Vec::with_capacity(out[e.to].len());
             for &b in &out[e.to] {
-                list.push((b, piece_raw(v, net, Some(a), Some(b))?));
+                list.push((b, raw(Some(a), Some(b))?));
             }
             arcs.push(list);
-            start.push(piece_raw(v, net, None, Some(a))?);
-            end.push(piece_raw(v, net, Some(a), None)?);
+            start.push(raw(None, Some(a))?);
+            end.push(raw(Some(a), None)?);
         }
+        let simulated = seen.len();
         let form = |branch: Branch| {
             let lin = |r: &Raw| linear(v, r, branch);
-            let arcs = arcs.iter().map(|l| l.iter().map(|(b, r)| (*b, lin(r))).collect()).collect();
-            Costs { graph: Graph { arcs, starts: Vec::new(), ends: Vec::new() }, start: start.iter().map(lin).collect(), end: end.iter().map(lin).collect(), branch, charged: None }
+            let arcs: Vec<Vec<(usize, Cost)>> = arcs.iter().map(|l| l.iter().map(|(b, r)| (*b, lin(r))).collect()).collect();
+            Costs { graph: Graph { arcs: arcs.into(), ..Default::default() }, start: start.iter().map(lin).collect(), end: end.iter().map(lin).collect(), branch, charged: None, simulated }
         };
         let mut costs = form(Branch::Depleting);
         if has_charged_branch(v) {
@@ -301,11 +319,14 @@ impl Costs {
     }
 
     /// The graph from one vertex to another.
-    pub fn between(&self, net: &Network, origin: usize, destination: usize) -> Graph {
-        let mut g = self.graph.clone();
-        g.starts = (0..net.edges.len()).filter(|&e| net.edges[e].from == origin).map(|e| (e, self.start[e])).collect();
-        g.ends = (0..net.edges.len()).filter(|&e| net.edges[e].to == destination).map(|e| (e, self.end[e])).collect();
-        g
+    /// The graph from one vertex to another (borrowing the arcs).
+    pub fn between(&self, net: &Network, origin: usize, destination: usize) -> Graph<'_> {
+        Graph {
+            arcs: Cow::Borrowed(&self.graph.arcs),
+            overlay: Default::default(),
+            starts: (0..net.edges.len()).filter(|&e| net.edges[e].from == origin).map(|e| (e, self.start[e])).collect(),
+            ends: (0..net.edges.len()).filter(|&e| net.edges[e].to == destination).map(|e| (e, self.end[e])).collect(),
+        }
     }
 }
 
@@ -338,7 +359,7 @@ mod tests {
         assert_eq!(r.nodes.last().unwrap().speed_mps, 0.0);
         assert!((r.total_distance_m() - 400.0).abs() < 1e-9);
         let v = Vehicle::from_spec(&ecoroute_model::presets::preset("camaro-bev").unwrap()).unwrap();
-        let pieces: Vec<Cost> = [(None, Some(0)), (Some(0), Some(1)), (Some(1), None)].iter().map(|&(a, b)| linear(&v, &piece_raw(&v, &n, a, b).unwrap(), Branch::Depleting)).collect();
+        let pieces: Vec<Cost> = [(None, Some(0)), (Some(0), Some(1)), (Some(1), None)].iter().map(|&(a, b)| linear(&v, &piece_raw(&v, piece_nodes(&n, a, b)).unwrap(), Branch::Depleting)).collect();
         let whole = simulate(&v, &r, &SimOptions::default()).unwrap().summary;
         let t: f64 = pieces.iter().map(|c| c[0]).sum();
         assert!((t - whole.time_s).abs() < 1e-9, "{t} vs {}", whole.time_s);

@@ -6,8 +6,9 @@
 //! with negative-cycle detection, and the time–energy Pareto set by a
 //! label-setting search in time order (every arc takes positive time).
 
+use std::borrow::Cow;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::{BinaryHeap, HashMap, VecDeque};
 
 /// What one arc costs: time s, energy kJ, GHG g, PEU kWh (the units of
 /// `rank::RankInput`).
@@ -15,11 +16,18 @@ pub type Cost = [f64; 4];
 
 pub const TIME: usize = 0;
 
-/// The graph with each arc's cost vector.
+/// The arcs of a graph: `arcs[s]`, (next state, cost) of each transition
+/// out of state s.
+pub type Arcs = [Vec<(usize, Cost)>];
+
+/// The graph with each arc's cost vector. A query's graph borrows the
+/// vehicle's arcs (`cost::Costs::between`); the arcs it costs otherwise are
+/// in `overlay`, so that a query never copies the network's arcs.
 #[derive(Debug, Clone, Default)]
-pub struct Graph {
-    /// `arcs[s]`: (next state, cost) of each transition out of state s.
-    pub arcs: Vec<Vec<(usize, Cost)>>,
+pub struct Graph<'a> {
+    pub arcs: Cow<'a, Arcs>,
+    /// Replaced out-lists: state → its arcs (see [`Graph::set_arc`]).
+    pub overlay: HashMap<usize, Vec<(usize, Cost)>>,
     /// States the origin enters, with the cost of entering.
     pub starts: Vec<(usize, Cost)>,
     /// States the destination is reached from, with the cost of finishing.
@@ -58,8 +66,7 @@ fn better(new: f64, old: f64) -> bool {
 /// Single-criterion label correction from several sources: for each state
 /// the least `k·cost` from the sources and its predecessor. Err with the
 /// cycle when a path of `n` arcs still improves (a negative cycle).
-fn spfa(arcs: &[Vec<(usize, Cost)>], sources: &[(usize, Cost)], k: &Cost) -> Result<(Vec<f64>, Vec<usize>, Vec<Cost>), SearchError> {
-    let n = arcs.len();
+fn spfa<'g>(n: usize, out: impl Fn(usize) -> &'g [(usize, Cost)], sources: &[(usize, Cost)], k: &Cost) -> Result<(Vec<f64>, Vec<usize>, Vec<Cost>), SearchError> {
     let mut dist = vec![f64::INFINITY; n];
     let mut sum = vec![[0.0; 4]; n];
     let mut pred = vec![usize::MAX; n];
@@ -79,7 +86,7 @@ fn spfa(arcs: &[Vec<(usize, Cost)>], sources: &[(usize, Cost)], k: &Cost) -> Res
     }
     while let Some(u) = q.pop_front() {
         queued[u] = false;
-        for (v, c) in &arcs[u] {
+        for (v, c) in out(u) {
             let nd = dist[u] + dot(k, c);
             if better(nd, dist[*v]) {
                 dist[*v] = nd;
@@ -114,12 +121,38 @@ fn cycle_at(pred: &[usize], mut v: usize) -> Vec<usize> {
     out
 }
 
-impl Graph {
+impl<'a> Graph<'a> {
+    /// The arcs out of state u.
+    #[inline]
+    pub fn out(&self, u: usize) -> &[(usize, Cost)] {
+        if self.overlay.is_empty() {
+            return &self.arcs[u];
+        }
+        self.overlay.get(&u).map_or(&self.arcs[u], |l| l.as_slice())
+    }
+
+    /// Sets the cost of the arc from state u to state v (if there is one).
+    pub fn set_arc(&mut self, u: usize, v: usize, c: Cost) {
+        let list = self.overlay.entry(u).or_insert_with(|| self.arcs[u].clone());
+        if let Some(x) = list.iter_mut().find(|(t, _)| *t == v) {
+            x.1 = c;
+        }
+    }
+
+    /// The number of states.
+    pub fn len(&self) -> usize {
+        self.arcs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.arcs.is_empty()
+    }
+
     /// The path of least `k·cost` (k weighs time, energy, GHG and PEU), or
     /// None when the destination cannot be reached. Exact for any signs of
     /// the costs; a negative cycle is an error, never clamped.
     pub fn shortest(&self, k: &Cost) -> Result<Option<Path>, SearchError> {
-        let (dist, pred, sum) = spfa(&self.arcs, &self.starts, k)?;
+        let (dist, pred, sum) = spfa(self.len(), |u| self.out(u), &self.starts, k)?;
         let best = self.ends.iter().map(|(s, c)| (dist[*s] + dot(k, c), *s, c)).filter(|(d, _, _)| d.is_finite()).min_by(|a, b| a.0.total_cmp(&b.0));
         let Some((_, last, end)) = best else { return Ok(None) };
         let mut states = vec![last];
@@ -138,15 +171,15 @@ impl Graph {
     /// second criterion still reachable from each state. More than
     /// `max_labels` labels is an error.
     pub fn pareto(&self, k: &Cost, max_labels: usize) -> Result<Vec<Path>, SearchError> {
-        let n = self.arcs.len();
+        let n = self.len();
         // The least second criterion from each state to the destination.
         let mut rev: Vec<Vec<(usize, Cost)>> = vec![Vec::new(); n];
-        for (u, list) in self.arcs.iter().enumerate() {
-            for (v, c) in list {
+        for u in 0..n {
+            for (v, c) in self.out(u) {
                 rev[*v].push((u, *c));
             }
         }
-        let (h, _, _) = spfa(&rev, &self.ends, k)?;
+        let (h, _, _) = spfa(n, |u| &rev[u], &self.ends, k)?;
         struct Label {
             state: usize,
             pred: usize,
@@ -195,7 +228,7 @@ impl Graph {
                 continue;
             }
             settled[state] = e;
-            for (v, c) in &self.arcs[state] {
+            for (v, c) in self.out(state) {
                 let ne = e + dot(k, c);
                 if better(ne, settled[*v]) {
                     push(&mut labels, &mut heap, add(&sum, c), *v, id)?;
@@ -244,9 +277,9 @@ mod tests {
 
     /// A random graph whose energies are often negative but have no
     /// negative cycle: energy = a positive part + φ(to) − φ(from).
-    fn random_graph(rng: &mut Rng, n: usize) -> Graph {
+    fn random_graph(rng: &mut Rng, n: usize) -> Graph<'static> {
         let phi: Vec<f64> = (0..n).map(|_| 10.0 * rng.next() - 5.0).collect();
-        let mut g = Graph { arcs: vec![Vec::new(); n], ..Default::default() };
+        let mut g = Graph { arcs: vec![Vec::new(); n].into(), ..Default::default() };
         let cost = |rng: &mut Rng, dphi: f64| -> Cost {
             let e = rng.next() * 2.0 + dphi;
             [0.1 + rng.next() * 3.0, e, 2.0 * e + rng.next(), 0.1 * e + 0.1 * rng.next()]
@@ -255,7 +288,7 @@ mod tests {
             for _ in 0..rng.below(4) {
                 let v = rng.below(n);
                 let c = cost(rng, phi[v] - phi[u]);
-                g.arcs[u].push((v, c));
+                g.arcs.to_mut()[u].push((v, c));
             }
         }
         for _ in 0..1 + rng.below(3) {
@@ -322,7 +355,7 @@ mod tests {
         let mut rng = Rng(12345);
         for case in 0..300 {
             let mut g = random_graph(&mut rng, 3 + case % 6);
-            for list in g.arcs.iter_mut().chain([&mut g.starts, &mut g.ends]) {
+            for list in g.arcs.to_mut().iter_mut().chain([&mut g.starts, &mut g.ends]) {
                 let mut seen = Vec::new();
                 list.retain(|(v, _)| !seen.contains(v) && { seen.push(*v); true });
             }
@@ -343,10 +376,10 @@ mod tests {
     #[test]
     fn a_negative_cycle_is_an_error_and_labels_are_capped() {
         let c = |t: f64, e: f64| [t, e, 0.0, 0.0];
-        let g = Graph { arcs: vec![vec![(1, c(1.0, -2.0))], vec![(0, c(1.0, 1.0)), (2, c(1.0, 0.0))], vec![]], starts: vec![(0, c(1.0, 0.0))], ends: vec![(2, c(1.0, 0.0))] };
+        let g = Graph { arcs: vec![vec![(1, c(1.0, -2.0))], vec![(0, c(1.0, 1.0)), (2, c(1.0, 0.0))], vec![]].into(), starts: vec![(0, c(1.0, 0.0))], ends: vec![(2, c(1.0, 0.0))], ..Default::default() };
         assert!(matches!(g.shortest(&[0.0, 1.0, 0.0, 0.0]), Err(SearchError::NegativeCycle(ref cy)) if cy.len() == 2));
         assert_eq!(g.shortest(&[1.0, 0.0, 0.0, 0.0]).unwrap().unwrap().states, vec![0, 1, 2]);
-        let big = Graph { arcs: vec![vec![(1, c(1.0, 1.0))], vec![]], starts: vec![(0, c(1.0, 0.0))], ends: vec![(1, c(1.0, 0.0))] };
+        let big = Graph { arcs: vec![vec![(1, c(1.0, 1.0))], vec![]].into(), starts: vec![(0, c(1.0, 0.0))], ends: vec![(1, c(1.0, 0.0))], ..Default::default() };
         assert_eq!(big.pareto(&[0.0, 1.0, 0.0, 0.0], 1), Err(SearchError::TooManyLabels(1)));
         assert_eq!(big.pareto(&[0.0, 1.0, 0.0, 0.0], 10).unwrap().len(), 1);
     }

@@ -132,7 +132,7 @@ pub fn shortest_carried(net: &Network, v: &Vehicle, g: &Graph, branch: Branch, k
         let converged = (e - s).abs() <= 1e-9 * (1.0 + e.abs());
         set(&mut g.starts, p.states[0], pieces[0]);
         for (i, w) in p.states.windows(2).enumerate() {
-            set(&mut g.arcs[w[0]], w[1], pieces[i + 1]);
+            g.set_arc(w[0], w[1], pieces[i + 1]);
         }
         set(&mut g.ends, *p.states.last().expect("a path has an edge"), pieces[pieces.len() - 1]);
         if best.as_ref().map_or(true, |b| e < dot(k, &b.path.cost)) {
