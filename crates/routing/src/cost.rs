@@ -184,6 +184,11 @@ pub fn linear(v: &Vehicle, r: &Raw, branch: Branch) -> Cost {
         PowertrainKind::Phev if v.model.form == Form::Thesis || branch == Branch::Charged => (fuel_kj + v.k_soc * e_int_kj, 0.0),
         PowertrainKind::Phev => (fuel_kj, e_int_kj / eta),
     };
+    sides(v, time_s, fuel, grid)
+}
+
+/// The cost vector of a time s and fuel- and grid-side energies kJ.
+fn sides(v: &Vehicle, time_s: f64, fuel: f64, grid: f64) -> Cost {
     let fp = v.fuel().map(|f| f.properties());
     let kwh = 1000.0 / J_PER_KWH;
     let ghg = fp.map_or(0.0, |p| p.ghg_wtw_g_per_kwh * fuel * kwh) + ELECTRICITY_GHG_WTW_G_PER_KWH * grid * kwh;
@@ -197,9 +202,16 @@ pub fn has_charged_branch(v: &Vehicle) -> bool {
 }
 
 /// The cost of a whole path from its summed pieces, in the form the
-/// whole route's summary uses (a default-form PHEV route that charged its
-/// battery: [`Branch::Charged`]).
+/// whole route's summary uses: a default-form PHEV route that charged its
+/// battery in [`Branch::Charged`]; a BEV route that charged it on the net
+/// (downhill) returns the energy through the charger, E·η, in the default
+/// form's charger (`sim::finish`). Both are increasing in E, so the path of
+/// least energy is the same as in the linear form.
 pub fn path_cost(v: &Vehicle, r: &Raw) -> Cost {
+    if v.kind == PowertrainKind::Bev && r[2] < 0.0 && v.model.charger == Form::Default {
+        let eta = v.battery.as_ref().map_or(1.0, |b| b.charger_efficiency);
+        return sides(v, r[0], 0.0, r[2] * eta);
+    }
     linear(v, r, if has_charged_branch(v) && r[2] < 0.0 { Branch::Charged } else { Branch::Depleting })
 }
 

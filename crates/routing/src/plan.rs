@@ -164,9 +164,12 @@ pub fn least_path(net: &Network, v: &Vehicle, costs: &Costs, k: &Cost, seeds: &[
     };
     for c in std::iter::once(costs).chain(costs.charged.as_deref()) {
         let mut found = shortest_carried(net, v, &c.between(net, r.origin, r.destination), c.branch, k, r)?;
-        if let Some(raw) = found.raw {
-            found.path.cost = path_cost(v, &raw);
-        }
+        let raw = match found.raw {
+            Some(raw) => raw,
+            None => sum(&carried_pieces(v, net, &found.path.states)?),
+        };
+        found.path.cost = path_cost(v, &raw);
+        found.raw = Some(raw);
         keep(found);
     }
     for p in seeds {
@@ -184,7 +187,7 @@ fn pareto_carried(net: &Network, v: &Vehicle, costs: &Costs, k: &Cost, found: [&
     let front = costs.between(net, r.origin, r.destination).pareto(k, r.max_labels).map_err(|e| search_error(net, e))?;
     let mut all: Vec<Path> = Vec::with_capacity(front.len() + 3);
     for p in front {
-        let cost = if v.kind == PowertrainKind::Bev { p.cost } else { path_cost(v, &sum(&carried_pieces(v, net, &p.states)?)) };
+        let cost = path_cost(v, &sum(&carried_pieces(v, net, &p.states)?));
         all.push(Path { states: p.states, cost });
     }
     all.extend(found.into_iter().cloned());
