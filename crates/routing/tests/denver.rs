@@ -59,3 +59,27 @@ fn estimates_agree_with_the_simulation_within_3_pct() {
     }
 }
 
+
+#[test]
+fn no_piece_changes_speed_faster_than_the_cost_model_allows() {
+    // Every start, transition and end piece of Denver, from its nodes: the
+    // middle speeds keep each change within ACCEL_MPS2 and DECEL_MPS2.
+    use ecoroute_routing::cost::{piece_nodes, ACCEL_MPS2, DECEL_MPS2};
+    let net = ecoroute_io::network::parse("denver.json", DENVER).unwrap();
+    let out = net.out_edges();
+    let mut pieces = 0;
+    for (a, e) in net.edges.iter().enumerate() {
+        let mut ends: Vec<(Option<usize>, Option<usize>)> = out[e.to].iter().map(|&b| (Some(a), Some(b))).collect();
+        ends.extend([(None, Some(a)), (Some(a), None)]);
+        for (x, y) in ends {
+            let n = piece_nodes(&net, x, y);
+            for w in n.windows(2) {
+                let (dx, v0, v1) = (w[1].distance_m - w[0].distance_m, w[0].speed_mps, w[1].speed_mps);
+                let acc = (v1 * v1 - v0 * v0) / (2.0 * dx);
+                assert!(acc <= ACCEL_MPS2 * (1.0 + 1e-9) && acc >= -DECEL_MPS2 * (1.0 + 1e-9), "piece {x:?} -> {y:?}: {acc} m/s² over {dx} m");
+            }
+            pieces += 1;
+        }
+    }
+    assert!(pieces > 5000, "{pieces}");
+}
