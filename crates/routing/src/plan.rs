@@ -1,8 +1,10 @@
 //! The routes between two vertices for one vehicle: the fastest, the least
 //! of the objective (energy, GHG or PEU), the best by the weight slider, and
-//! on request the time–objective Pareto set. Each found path is simulated
-//! again as one route (`cost::route_of`), and that simulation is what a
-//! route's energy is; the search's own sum is reported beside it.
+//! on request the time–objective Pareto set. Each is found by search and
+//! re-cost along the state the path carries ([`shortest_carried`]), so its
+//! estimate is its pieces' carried sum; each found path is simulated again
+//! as one route (`cost::route_of`), and that simulation is what a route's
+//! energy is, the estimate reported beside it.
 //!
 //! The weighted route minimises w·O/|O*| + (1 − w)·T/T*, with O* the least
 //! objective value and T* the least time of any path between the two
@@ -162,7 +164,9 @@ pub fn least_path(net: &Network, v: &Vehicle, costs: &Costs, k: &Cost, seeds: &[
             best = Some(c);
         }
     };
-    for c in std::iter::once(costs).chain(costs.charged.as_deref()) {
+    // Time alone is the same in both forms: one search finds its path.
+    let time_only = k[1..].iter().all(|x| *x == 0.0);
+    for c in std::iter::once(costs).chain(costs.charged.as_deref().filter(|_| !time_only)) {
         let mut found = shortest_carried(net, v, &c.between(net, r.origin, r.destination), c.branch, k, r)?;
         let raw = match found.raw {
             Some(raw) => raw,
