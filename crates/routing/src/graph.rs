@@ -150,9 +150,11 @@ impl<'a> Graph<'a> {
 
     /// The path of least `k·cost` (k weighs time, energy, GHG and PEU), or
     /// None when the destination cannot be reached. Exact for any signs of
-    /// the costs; a negative cycle is an error, never clamped.
+    /// the costs; a negative cycle is an error, never clamped. Label
+    /// correction (SPFA) where some cost is negative, Dijkstra otherwise.
     pub fn shortest(&self, k: &Cost) -> Result<Option<Path>, SearchError> {
-        let (dist, pred, sum) = spfa(self.len(), |u| self.out(u), &self.starts, k)?;
+        let nonnegative = self.starts.iter().chain(&self.ends).all(|(_, c)| dot(k, c) >= 0.0) && (0..self.len()).all(|u| self.out(u).iter().all(|(_, c)| dot(k, c) >= 0.0));
+        let (dist, pred, sum) = if nonnegative { self.dijkstra(k) } else { spfa(self.len(), |u| self.out(u), &self.starts, k)? };
         let best = self.ends.iter().map(|(s, c)| (dist[*s] + dot(k, c), *s, c)).filter(|(d, _, _)| d.is_finite()).min_by(|a, b| a.0.total_cmp(&b.0));
         let Some((_, last, end)) = best else { return Ok(None) };
         let mut states = vec![last];
@@ -163,6 +165,61 @@ impl<'a> Graph<'a> {
         }
         states.reverse();
         Ok(Some(Path { cost: add(&sum[last], end), states }))
+    }
+
+    /// With no negative `k·cost`: Dijkstra from the starts, stopped once
+    /// the least state left in the heap cannot beat the best end reached
+    /// (end costs being non-negative too). The states it did not settle
+    /// keep tentative labels no better than that end.
+    fn dijkstra(&self, k: &Cost) -> (Vec<f64>, Vec<usize>, Vec<Cost>) {
+        #[derive(PartialEq)]
+        struct Key(f64, usize);
+        impl Eq for Key {}
+        impl Ord for Key {
+            fn cmp(&self, o: &Self) -> Ordering {
+                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+            }
+        }
+        impl PartialOrd for Key {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        let n = self.len();
+        let (mut dist, mut pred, mut sum) = (vec![f64::INFINITY; n], vec![usize::MAX; n], vec![[0.0; 4]; n]);
+        let mut end = vec![f64::INFINITY; n];
+        for (s, c) in &self.ends {
+            end[*s] = end[*s].min(dot(k, c));
+        }
+        let mut heap = BinaryHeap::new();
+        for (s, c) in &self.starts {
+            let d = dot(k, c);
+            if d < dist[*s] {
+                dist[*s] = d;
+                sum[*s] = *c;
+                heap.push(Key(d, *s));
+            }
+        }
+        let mut best = f64::INFINITY;
+        while let Some(Key(d, u)) = heap.pop() {
+            if d > dist[u] {
+                continue; // a stale entry
+            }
+            if d >= best {
+                break;
+            }
+            best = best.min(d + end[u]);
+            for (v, c) in self.out(u) {
+                let nd = d + dot(k, c);
+                if better(nd, dist[*v]) {
+                    dist[*v] = nd;
+                    sum[*v] = add(&sum[u], c);
+                    pred[*v] = u;
+                    heap.push(Key(nd, *v));
+                }
+            }
+        }
+        (dist, pred, sum)
     }
 
     /// Every path not dominated in (time, `k·cost`) by another (ties kept
