@@ -27,8 +27,7 @@ fn main() {
         let tdel = v.control.as_ref().unwrap().t_delay_s;
         let eta = v.battery.as_ref().unwrap().charger_efficiency;
         let costs = Costs::new(&net, &v).unwrap();
-        let nvar = 6;
-        let mut d: Vec<Vec<f64>> = vec![Vec::new(); nvar];
+        let mut d: Vec<Vec<f64>> = vec![Vec::new(); 6];
         let mut negnet = 0;
         let mut modes = [0usize; 3];
         let mut timers = Vec::new();
@@ -41,7 +40,7 @@ fn main() {
                 let mut pieces = vec![(None, Some(p.states[0]))];
                 for w in p.states.windows(2) { pieces.push((Some(w[0]), Some(w[1]))); }
                 pieces.push((Some(*p.states.last().unwrap()), None));
-                for var in 0..nvar {
+                for (var, dv) in d.iter_mut().enumerate() {
                     let mut st = State::new(soc0);
                     let mut e = 0.0;
                     for (i, &(pa, pb)) in pieces.iter().enumerate() {
@@ -71,7 +70,7 @@ fn main() {
                         e += x.fuel_j + x.battery_internal_j / eta;
                     }
                     let e = e / 1000.0;
-                    d[var].push((100.0 * (whole.energy_kj - e) / whole.energy_kj.abs().max(1.0)).abs());
+                    dv.push((100.0 * (whole.energy_kj - e) / whole.energy_kj.abs().max(1.0)).abs());
                 }
             }
         }

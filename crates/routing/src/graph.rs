@@ -63,10 +63,13 @@ fn better(new: f64, old: f64) -> bool {
     new < old - 1e-12 * (1.0 + old.abs().min(new.abs()))
 }
 
+/// Each state's least `k·cost`, predecessor and summed cost vector.
+type Labels = (Vec<f64>, Vec<usize>, Vec<Cost>);
+
 /// Single-criterion label correction from several sources: for each state
 /// the least `k·cost` from the sources and its predecessor. Err with the
 /// cycle when a path of `n` arcs still improves (a negative cycle).
-fn spfa<'g>(n: usize, out: impl Fn(usize) -> &'g [(usize, Cost)], sources: &[(usize, Cost)], k: &Cost) -> Result<(Vec<f64>, Vec<usize>, Vec<Cost>), SearchError> {
+fn spfa<'g>(n: usize, out: impl Fn(usize) -> &'g [(usize, Cost)], sources: &[(usize, Cost)], k: &Cost) -> Result<Labels, SearchError> {
     let mut dist = vec![f64::INFINITY; n];
     let mut sum = vec![[0.0; 4]; n];
     let mut pred = vec![usize::MAX; n];
@@ -171,7 +174,7 @@ impl<'a> Graph<'a> {
     /// the least state left in the heap cannot beat the best end reached
     /// (end costs being non-negative too). The states it did not settle
     /// keep tentative labels no better than that end.
-    fn dijkstra(&self, k: &Cost) -> (Vec<f64>, Vec<usize>, Vec<Cost>) {
+    fn dijkstra(&self, k: &Cost) -> Labels {
         #[derive(PartialEq)]
         struct Key(f64, usize);
         impl Eq for Key {}

@@ -76,7 +76,7 @@ fn no_piece_changes_speed_faster_than_the_cost_model_allows() {
             for w in n.windows(2) {
                 let (dx, v0, v1) = (w[1].distance_m - w[0].distance_m, w[0].speed_mps, w[1].speed_mps);
                 let acc = (v1 * v1 - v0 * v0) / (2.0 * dx);
-                assert!(acc <= ACCEL_MPS2 * (1.0 + 1e-9) && acc >= -DECEL_MPS2 * (1.0 + 1e-9), "piece {x:?} -> {y:?}: {acc} m/s² over {dx} m");
+                assert!((-DECEL_MPS2 * (1.0 + 1e-9)..=ACCEL_MPS2 * (1.0 + 1e-9)).contains(&acc), "piece {x:?} -> {y:?}: {acc} m/s² over {dx} m");
             }
             pieces += 1;
         }
