@@ -85,9 +85,10 @@ fn tum_bmw_i3_trip_a07() {
     let dz = z[z.len() - 1] - z[0];
     assert!((climb - dz).abs() < 10.0, "grade integrates to {climb} m, elevation changes {dz} m");
 
-    // Through parse_bytes: the same trip, with the Latin-1 note.
+    // Through parse_bytes: the same trip, read as Latin-1 (a fact, not a note).
     let again = measured::parse_bytes("TripA07.csv", &bytes).unwrap();
-    assert!(again.notes[0].contains("Latin-1"));
+    assert_eq!(again.facts, [measured::LATIN1_FACT]);
+    assert!(!again.notes.iter().any(|n| n.contains("Latin-1")), "{:?}", again.notes);
     assert_eq!(again.time_s, trip.time_s);
 }
 

@@ -140,7 +140,8 @@ test('a logged drive uploads as a route: a TU Munich-style log (; and Latin-1, 1
   const list = await page.textContent('#route-list');
   assert.match(list, /read as a trip log: its speed and the grade from its elevation \(over 150 m\) per second/);
   assert.match(list, /the log's mean ambient temperature, [\d.]+ °C, is not part of a route/);
-  assert.match(list, /not valid UTF-8: read as Latin-1/);
+  assert.match(list, /read as Latin-1 text \(ISO 8859-1\)/);
+  assert.doesNotMatch(list, /UTF-8/, 'a Latin-1 file read correctly is a fact, not a warning');
   const r = (await rows(page)).find((x) => x.route === 'TripLike');
   t.diagnostic(`TripLike: ${JSON.stringify(r)}`);
   assert.ok(Math.abs(minutes(r.time) - 600) < 1, r.time);

@@ -94,6 +94,7 @@ pub fn parse_log_route(file: &str, bytes: &[u8]) -> Result<RouteOut> {
     // (a current's sign, a second fuel column) does not concern a route.
     let about_energy = |n: &str| ["battery", "fuel", "torque", "engine speed", "current", "voltage"].iter().any(|w| n.contains(w));
     notes.extend(trip.notes.iter().filter(|n| !about_energy(n)).cloned());
+    notes.extend(trip.facts.iter().cloned());
     Ok(route_out(route, Vec::new(), notes))
 }
 

@@ -66,6 +66,7 @@ impl MeasuredTrip {
             engine_speed_rad_s: keep_engine_speed.then(Vec::new),
             columns: first.columns.clone(),
             ignored: Vec::new(),
+            facts: Vec::new(),
             notes: vec![format!("{} trips joined end to end, {} s apart: {}", trips.len(), show(JOIN_GAP_S), list.join(", "))],
         };
         for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque), ("engine speed", &has_engine_speed, keep_engine_speed)] {

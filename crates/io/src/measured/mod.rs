@@ -134,8 +134,11 @@ pub struct MeasuredTrip {
     /// Headers present but not used.
     pub ignored: Vec<String>,
     /// Things the user should know (a detected sign convention, decimal
-    /// commas, Latin-1, assumed units...).
+    /// commas, assumed units...).
     pub notes: Vec<String>,
+    /// How the file was read where nothing needs the user's attention (its
+    /// text encoding): facts to show quietly, not among the notes.
+    pub facts: Vec<String>,
 }
 
 // ---------------------------------------------------------------------------
@@ -150,7 +153,12 @@ pub fn text_from_bytes(bytes: &[u8]) -> (String, bool) {
     }
 }
 
-/// [`text_from_bytes`] then [`parse`], with a note when Latin-1 was assumed.
+/// What a trip's `facts` say of a file read as Latin-1 (not UTF-8): the
+/// TU Munich logs are, and they read correctly so.
+pub const LATIN1_FACT: &str = "read as Latin-1 text (ISO 8859-1)";
+
+/// [`text_from_bytes`] then [`parse`], with a fact when the text was read
+/// as Latin-1.
 pub fn parse_bytes(file: &str, bytes: &[u8]) -> Result<MeasuredTrip> {
     parse_bytes_with(file, bytes, Needs { speed: true, energy: true })
 }
@@ -175,7 +183,7 @@ fn parse_bytes_with(file: &str, bytes: &[u8], need: Needs) -> Result<MeasuredTri
     let (text, latin1) = text_from_bytes(bytes);
     let mut trip = parse_text(file, &text, need)?;
     if latin1 {
-        trip.notes.insert(0, "the file is not valid UTF-8: read as Latin-1 (ISO 8859-1)".to_string());
+        trip.facts.push(LATIN1_FACT.to_string());
     }
     Ok(trip)
 }

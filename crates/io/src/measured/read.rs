@@ -298,7 +298,7 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
         let ext = base.rsplit_once('.').map_or("", |(_, e)| e);
         crate::route_name_from_file(file, ext)
     });
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes, facts: Vec::new() })
 }
 
 /// Classifies the headers and picks the columns to read: the first of each

@@ -108,7 +108,10 @@ fn degree_sign_in_any_encoding() {
     assert!(latin1 && text.contains("[°C]"));
     let t = parse_bytes("a.csv", &bytes).unwrap();
     assert_eq!(t.ambient_c, Some(vec![5.0, 6.0]));
-    assert!(t.notes[0].contains("Latin-1"), "{:?}", t.notes);
+    // Read correctly: a quiet fact, not a note.
+    assert_eq!(t.facts, [LATIN1_FACT], "{:?}", t.facts);
+    assert!(!t.notes.iter().any(|n| n.contains("Latin-1") || n.contains("UTF-8")), "{:?}", t.notes);
+    assert!(parse_bytes("a.csv", "time_s,speed_mps,battery_power_w\n0,0,1\n1,1,1\n".as_bytes()).unwrap().facts.is_empty());
     let (text, latin1) = text_from_bytes("\u{feff}a,b".as_bytes());
     assert!(!latin1 && text == "a,b");
 }
@@ -452,6 +455,7 @@ fn empty_trip_methods_do_not_panic() {
         columns: vec![],
         ignored: vec![],
         notes: vec![],
+        facts: vec![],
     };
     assert!(t.is_empty() && t.distance_m().is_empty() && t.grade_series_pct(100.0).is_empty());
 }
