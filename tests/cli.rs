@@ -112,6 +112,38 @@ fn a_saved_calibration_diagnoses_as_calibrating_again() {
     assert!(leaf.contains("\"calibration\""), "{leaf}");
 }
 
+/// The text leads with one sentence a driver understands, on a real winter
+/// trip of the i3 (TU Munich TripB16, 3 °C, logged heating and A/C 1.45 kW)
+/// calibrated on a summer one: the extra load in kW, named as heating, no
+/// effect's code name; the figures that are different fits are labelled so
+/// (the verdict's behind the motor shaft, the candidates' on the whole gap);
+/// the Latin-1 file read correctly is a fact of the trip, not a note.
+#[test]
+fn diagnose_leads_with_a_sentence_and_labels_its_figures() {
+    let m = root().join("../shared/reference/measured/bmw_i3_tum/trips");
+    assert!(m.is_dir(), "{} not found: this test needs ../shared/reference next to the repository", m.display());
+    let (cal, trip) = (m.join("TripA22.csv"), m.join("TripB16.csv"));
+    let args = ["diagnose", "--vehicle", "i3-2014", "--calibrate", cal.to_str().unwrap(), "--measured", trip.to_str().unwrap()];
+    let (code, out, err) = ecoroute(&args);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().unwrap();
+    assert!(first.starts_with("Your i3 used ") && first.contains("% more than predicted: most likely about ") && first.contains(" kW of extra load, at 3 °C probably cabin heating (± "), "{first}");
+    assert!(!first.contains('_'), "no code names: {first}");
+    assert!(out.lines().any(|l| l.starts_with("  fitted: accessory_power ") && l.ends_with("(behind the motor shaft, fitted on the logged torque)")), "{out}");
+    assert!(out.lines().any(|l| l.starts_with("  whole-trip gap on held-out windows: ") && l.ends_with("with the verdict's fits on both sides of the motor shaft")), "{out}");
+    assert!(out.contains("\n  candidates for the whole gap, without the split (best first):\n"), "{out}");
+    assert!(out.lines().nth(2).unwrap().ends_with("battery terminal energy; read as Latin-1 text (ISO 8859-1)"), "{out}");
+    assert!(!out.contains("UTF-8"), "{out}");
+    let (code, json, err) = ecoroute(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(format!("{}.", d["headline"].as_str().unwrap()), first);
+    assert_eq!(d["verdict_behind_shaft"], true);
+    assert_eq!(d["verdict_params_where"][0], "behind the motor shaft, fitted on the logged torque");
+    assert_eq!(d["facts"][0], "read as Latin-1 text (ISO 8859-1)");
+    assert!(!json.contains("UTF-8"), "{json}");
+}
+
 /// A logged drive is a route too: a synthetic i3 log (battery and ambient
 /// columns) and a TU Munich-style one (`;`, Latin-1, 10 Hz), ranked.
 #[test]

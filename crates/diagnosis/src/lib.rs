@@ -36,6 +36,7 @@ pub mod shaft;
 pub mod table;
 pub mod text;
 pub mod trip;
+pub mod words;
 
 use ecoroute_io as io;
 use ecoroute_model::{balance, error, glider, model, route, sim, units, vehicle};
@@ -252,7 +253,8 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         notes.push(format!("fits are whitened for the calibration's drifting window error ({:.1} kJ, correlation time {:.0} s; e.g. the elevation's)", n.drift_j / 1000.0, n.tau_s));
     }
     let hint = tie_hint(verdict.verdict, &verdict.ties);
-    Ok(Diagnosis {
+    let mut d = Diagnosis {
+        headline: String::new(),
         trip: data.name.clone(),
         vehicle: adj.vehicle.id.clone(),
         channel: data.channel,
@@ -267,6 +269,8 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         verdict_words: verdict.verdict.words(),
         verdict_effects: verdict.effects,
         verdict_params,
+        verdict_params_where: Vec::new(),
+        verdict_behind_shaft: false,
         verdict_reason: verdict.reason,
         verdict_ties: verdict.ties,
         verdict_hint: hint.map(|h| h.text.to_string()),
@@ -281,7 +285,10 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         validation,
         shaft: split.map(|s| s.0),
         notes,
-    })
+        facts: trip.facts.clone(),
+    };
+    words::fill(&mut d);
+    Ok(d)
 }
 
 #[cfg(test)]

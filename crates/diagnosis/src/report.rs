@@ -208,6 +208,9 @@ pub struct Calibration {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Diagnosis {
+    /// The diagnosis in one sentence a driver understands (`words::headline`),
+    /// which the page and the command's text lead with.
+    pub headline: String,
     pub trip: String,
     pub vehicle: String,
     pub channel: Channel,
@@ -229,6 +232,13 @@ pub struct Diagnosis {
     pub verdict_effects: Vec<EffectKind>,
     /// Their fitted magnitudes (from whichever fit chose them).
     pub verdict_params: Vec<ParamReport>,
+    /// Where each of them was fitted, as a label for its figure
+    /// (`words::fitted_where`: behind the motor shaft, in front of it, or on
+    /// the whole gap as the candidates are).
+    pub verdict_params_where: Vec<String>,
+    /// The verdict is the split's at the motor shaft (`words::verdict_behind_shaft`):
+    /// its magnitudes and `gap_after_pct` are then not the candidates' whole-gap fits.
+    pub verdict_behind_shaft: bool,
     pub verdict_reason: String,
     /// Single candidates that score within [`RUNNER_UP_MARGIN`] of the
     /// verdict's model: this trip cannot tell them apart from it (e.g.
@@ -254,6 +264,9 @@ pub struct Diagnosis {
     /// of a BEV (`shaft`); the verdict is then taken from its two sides.
     pub shaft: Option<shaft::ShaftSplit>,
     pub notes: Vec<String>,
+    /// How the trip's file was read where nothing needs attention (its
+    /// text encoding: `MeasuredTrip::facts`), shown quietly.
+    pub facts: Vec<String>,
 }
 
 pub fn effect_reports(sel: &Selection, obs: &dyn Observer) -> Vec<EffectReport> {

@@ -166,6 +166,8 @@ pub struct RowReport {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TableDiagnosis {
+    /// The diagnosis in one sentence a driver understands (`words::say`).
+    pub headline: String,
     pub file: String,
     pub vehicle: String,
     /// Sum over the energy rows (battery_net, fuel), kJ.
@@ -215,7 +217,20 @@ pub fn diagnose_table(file: &str, adj: &Adjusted, data: &TableData) -> TableDiag
     let energy = |v: &[f64]| -> f64 { data.rows.iter().zip(v).filter(|(r, _)| r.quantity == "battery_net" || r.quantity.starts_with("fuel")).map(|(_, x)| x).sum() };
     let heldout = sel.chosen.map_or_else(|| sel.baseline.full_sim.clone(), |i| sel.ranked[i].heldout_sim.clone());
     let (m, s, a) = (energy(&data.measured), energy(&sel.baseline.full_sim), energy(&heldout));
+    let params = sel.chosen.map(|i| reports[i].params.clone()).unwrap_or_default();
+    let headline = crate::words::say(&crate::words::Said {
+        car: crate::words::car_short_name(&adj.vehicle.id),
+        measured_kj: m / 1000.0,
+        simulated_kj: s / 1000.0,
+        noise_band_pct: Some(sel.band_pct),
+        mean_ambient_c: None,
+        verdict: sel.verdict,
+        params: &params,
+        ties: &sel.ties,
+        candidates: &reports,
+    });
     TableDiagnosis {
+        headline,
         file: file.to_string(),
         vehicle: adj.vehicle.id.clone(),
         measured_kj: m / 1000.0,

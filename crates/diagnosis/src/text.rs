@@ -48,6 +48,8 @@ pub(crate) fn named_effects(verdict: Verdict, ties: &[EffectKind]) -> Vec<Effect
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TieHint {
     pub text: &'static str,
+    /// The drive alone, for a driver's sentence ("… would tell them apart").
+    pub short: &'static str,
     pub way_back: bool,
 }
 
@@ -75,23 +77,24 @@ pub fn tie_hint(verdict: Verdict, ties: &[EffectKind]) -> Option<TieHint> {
     let named = named_effects(verdict, ties);
     let has = |e: EffectKind| named.contains(&e);
     let (wind, tyres, drag) = (has(EffectKind::Headwind), has(EffectKind::RollingResistance), has(EffectKind::AeroDrag));
-    let hint = |text: &'static str| Some(TieHint { text, way_back: false });
+    let hint = |text: &'static str, short: &'static str| Some(TieHint { text, short, way_back: false });
     if wind && (tyres || drag) {
         return Some(TieHint {
             text: "a log of the same road driven the other way, given as the second trip and marked as the way back, tells them apart: tyres and drag are the same on both, but a headwind becomes a tailwind there, and the two trips fitted together then name the one that fits both",
+            short: "the same road driven the other way",
             way_back: true,
         });
     }
     if tyres && drag {
-        return hint("a trip at other speeds tells them apart (town and motorway in one log): rolling resistance is the same force at every speed, aero drag grows with the square of the speed");
+        return hint("a trip at other speeds tells them apart (town and motorway in one log): rolling resistance is the same force at every speed, aero drag grows with the square of the speed", "a drive at other speeds (town and motorway)");
     }
     if has(EffectKind::Mass) {
-        return hint("a trip with more starts, hard accelerations or climbs tells them apart: a payload costs energy only while the car speeds up or climbs, and gives part of it back under braking and downhill");
+        return hint("a trip with more starts, hard accelerations or climbs tells them apart: a payload costs energy only while the car speeds up or climbs, and gives part of it back under braking and downhill", "a drive with more starts and climbs");
     }
     if has(EffectKind::AccessoryPower) {
-        return hint("a trip with long stops or a slower pace tells them apart: an accessory load draws per second, at a standstill too, not per metre driven");
+        return hint("a trip with long stops or a slower pace tells them apart: an accessory load draws per second, at a standstill too, not per metre driven", "a drive with long stops");
     }
-    hint("a trip with more varied speeds, loads and stops would tell them apart")
+    hint("a trip with more varied speeds, loads and stops would tell them apart", "a drive with more varied speeds and stops")
 }
 
 

@@ -39,9 +39,12 @@ pub(crate) fn cmd_diagnose(a: &DiagnoseArgs) -> Result<(), Failure> {
         say!("{}", with_model(&v.model, &d));
         return Ok(());
     }
+    // The sentence first; the figures it rounds follow, named.
+    say!("{}.\n", d.headline);
     // The trip's own name may itself say "X on Y" (a generated log does), so
     // the vehicle is on a line of its own rather than joined to it by "on".
-    say!("trip {} ({:.1} km, {:.0} min), {}", d.trip, d.distance_m / 1000.0, d.duration_s / 60.0, d.channel.name());
+    let facts: String = d.facts.iter().map(|f| format!("; {f}")).collect();
+    say!("trip {} ({:.1} km, {:.0} min), {}{facts}", d.trip, d.distance_m / 1000.0, d.duration_s / 60.0, d.channel.name());
     say!("  vehicle {}, model: {}", v.name, v.model.describe());
     if let Some(c) = &d.calibration {
         // Stages apply in turn: an effect fitted again acts on top of its first fit.
@@ -56,7 +59,9 @@ pub(crate) fn cmd_diagnose(a: &DiagnoseArgs) -> Result<(), Failure> {
             say!("    calibration trip: {n}");
         }
     }
-    say!("  measured {:.0} kJ, model {:.0} kJ: gap {:+.1} % (measured − model)/measured", d.measured_kj, d.simulated_kj, shown1(d.gap_before_pct));
+    // The sentence's "more than predicted" is on the model's energy; the gap is on the measured.
+    let on_model = if d.simulated_kj.abs() > 0.0 { format!(" ({:+.0} % on the model's)", 100.0 * (d.measured_kj - d.simulated_kj) / d.simulated_kj.abs()) } else { String::new() };
+    say!("  measured {:.0} kJ, model {:.0} kJ{on_model}: gap {:+.1} % (measured − model)/measured", d.measured_kj, d.simulated_kj, shown1(d.gap_before_pct));
     say!("\n  where the gap is (share of it, %):");
     let mut last = String::new();
     for s in &d.where_ {
@@ -72,14 +77,18 @@ pub(crate) fn cmd_diagnose(a: &DiagnoseArgs) -> Result<(), Failure> {
         say!("   powertrain side, {} on the measured shaft power: measured {:.0} kJ, model {:.0} kJ, gap {:+.1} % -> {:+.1} % held out; {}: {}", s.powertrain.compared, s.powertrain.measured_kj, s.powertrain.simulated_kj, shown1(s.powertrain.gap_before_pct), shown1(s.powertrain.gap_after_pct), s.powertrain.verdict, s.powertrain.verdict_reason);
         say!("   of the battery gap: road side {:+.0} kJ, powertrain side {:+.0} kJ", s.road_part_kj, s.powertrain_part_kj);
     }
-    print_verdict(d.verdict.as_str(), &d.verdict_reason, &d.effects);
+    // With the verdict from the split, the candidates below are another fit:
+    // the whole gap's, without the split.
+    let behind_shaft = d.verdict_behind_shaft;
+    print_verdict(if behind_shaft { "candidates for the whole gap, without the split (best first)" } else { "candidates (best first)" }, d.verdict.as_str(), &d.verdict_reason, &d.effects);
     if let Some(h) = &d.verdict_hint {
         say!("  to tell them apart: {h}{}", if d.verdict_hint_way_back { " (--validate FILE --way-back)" } else { "" });
     }
     if !d.verdict_params.is_empty() {
-        say!("  fitted: {}", d.verdict_params.iter().map(|p| format!("{} {}", p.name, p.text())).collect::<Vec<_>>().join(", "));
+        say!("  fitted: {}", d.verdict_params.iter().zip(&d.verdict_params_where).map(|(p, w)| format!("{} {} ({w})", p.name, p.text())).collect::<Vec<_>>().join(", "));
     }
-    say!("  gap on held-out windows: {:+.1} % -> {:+.1} %", shown1(d.gap_before_pct), shown1(d.gap_after_pct));
+    let with = if behind_shaft { "with the verdict's fits on both sides of the motor shaft" } else { "with the verdict's fit" };
+    say!("  whole-trip gap on held-out windows: {:+.1} % -> {:+.1} % {with}", shown1(d.gap_before_pct), shown1(d.gap_after_pct));
     if let Some(val) = &d.validation {
         say!("  on {}: gap {:+.1} % -> {:+.1} % with the fitted effect", val.trip, shown1(val.gap_before_pct), shown1(val.gap_after_pct));
         say!("     {}", val.carry_text);
@@ -105,13 +114,14 @@ pub(crate) fn print_table(a: &DiagnoseArgs, v: &Vehicle, d: &table::TableDiagnos
         say!("{}", with_model(&v.model, d));
         return;
     }
+    say!("{}.\n", d.headline);
     say!("table {}: {} values, {} folds", path, d.rows.len(), d.n_folds);
     say!("  vehicle {}, model: {}", v.name, v.model.describe());
     say!("  {:<24} {:<20} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8}", "route", "quantity", "unit", "measured", "model", "gap %", "corrected", "gap %");
     for r in &d.rows {
         say!("  {:<24} {:<20} {:>9} {:>10.3} {:>10.3} {:>+8.1} {:>10.3} {:>+8.1}", r.route.chars().take(24).collect::<String>(), r.quantity, r.unit, r.measured, r.simulated, r.gap_pct, r.corrected, r.gap_after_pct);
     }
-    print_verdict(d.verdict.as_str(), &d.verdict_reason, &d.effects);
+    print_verdict("candidates (best first)", d.verdict.as_str(), &d.verdict_reason, &d.effects);
     if a.validate.is_some() {
         say!("  note: a component table is diagnosed on its own rows: the --validate trip is not used");
     }
@@ -221,8 +231,8 @@ pub(crate) fn cmd_pair(a: &PairArgs) -> Result<(), Failure> {
     write_stdout(&[&trip.to_csv(&trip.notes)])
 }
 
-pub(crate) fn print_verdict(verdict: &str, reason: &str, effects: &[diagnosis::EffectReport]) {
-    say!("\n  candidates (best first):");
+pub(crate) fn print_verdict(heading: &str, verdict: &str, reason: &str, effects: &[diagnosis::EffectReport]) {
+    say!("\n  {heading}:");
     // Each parameter with its own unit: a pair's second one has another.
     say!("   {:<38} {:>10} {:>12} {:>8}  {}", "effect", "held-out", "gap after %", "z", "magnitude");
     for e in effects.iter().take(8) {
