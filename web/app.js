@@ -44,6 +44,7 @@ const diagView = new DiagnosisView({
   showError, clearError,
   persist: () => persistSoon(),
   units: () => UNITS[state.units],
+  shown: () => state.view === 'diagnose',
 });
 
 /** After any change of the routes, the vehicle or its options: evaluate, show, keep. */
@@ -64,6 +65,7 @@ function setView(view, save = true) {
     b.tabIndex = on ? 0 : -1;
   }
   renderAnswer();
+  diagView.renderHeadline();
   if (save) persist();
 }
 

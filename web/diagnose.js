@@ -18,13 +18,25 @@ const MAX_TABLE_SHARED = 200_000; // characters of a component table a link may 
 const MODES = MODE_WORDS.where;
 const SERIES = { measured: '#1d2430', model: '#1b6ac9', corrected: '#d9480f' };
 
+/** Scrolls the diagnosis' sentence into view when it is shown but out of the window. */
+function revealHeadline() {
+  const p = $('#diag-answer');
+  if (p.hidden) return;
+  const b = p.getBoundingClientRect();
+  if (b.top < 0 || b.bottom > window.innerHeight) p.scrollIntoView({ block: 'start' });
+}
+
+/** A table section folded under its heading (details/summary), named `name` for the tests. */
+const folded = (name, heading, ...kids) => el('details', { class: 'diag-fold', dataset: { testid: `fold-${name}` } },
+  el('summary', {}, el('h3', { text: heading })), ...kids);
+
 /** Appends the nodes that are there (sections may be left out). */
 function add(box, ...kids) { box.append(...kids.flat().filter(Boolean)); }
 
 const paint = () => new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
 
 /**
- * `deps`: {call, spec(), vehicleName(), showError, clearError, persist(), units()}.
+ * `deps`: {call, spec(), vehicleName(), showError, clearError, persist(), units(), shown()}.
  * The inputs: `{file, bytes, kind?, text?, compact?}` per slot; `source` says where
  * the measured trip came from ('upload' | 'link' | 'storage').
  */
@@ -159,7 +171,7 @@ export class DiagnosisView {
       this.render();
       return;
     }
-    await this.run(next, slot === 'measured' ? 'upload' : this.source, { keepOnError: true });
+    await this.run(next, slot === 'measured' ? 'upload' : this.source, { keepOnError: true, reveal: true });
   }
 
   remove(slot) {
@@ -232,7 +244,7 @@ export class DiagnosisView {
    * on failure too (the trip is kept to try another vehicle), unless `keepOnError`:
    * an upload that fails leaves the previous inputs and diagnosis as they were.
    */
-  async run(next, source, { keepOnError = false, what = null } = {}) {
+  async run(next, source, { keepOnError = false, what = null, reveal = false } = {}) {
     // A run still going is for inputs no longer wanted: stop it (the model runs in a worker).
     if (this.busy) this.d.cancelDiagnosis();
     const seq = ++this.seq;
@@ -293,6 +305,8 @@ export class DiagnosisView {
     Object.assign(this, { inputs: next, source, result: res, failure: null, stopped: false, compacts, compactNotes: notes, ranFor: JSON.stringify(vehicle) });
     this.setBusy(false);
     this.render();
+    // The answer to an upload is its sentence: brought into view when the upload scrolled it out (a phone's uploads are below it).
+    if (reveal) revealHeadline();
     this.d.persist();
     return true;
   }
@@ -378,8 +392,21 @@ export class DiagnosisView {
 
   // ---------------------------------------------------------------- rendering
 
+  /** The diagnosis in one sentence, above the page (the model's `headline`), while this view is shown. */
+  renderHeadline() {
+    const p = $('#diag-answer');
+    const d = this.result?.diagnosis;
+    const text = d?.headline ? D.headline(d.headline) : '';
+    p.textContent = text;
+    p.hidden = !text || !this.d.shown?.();
+    p.classList.toggle('ok', d?.verdict === 'none');
+    p.classList.toggle('unexplained', d?.verdict === 'unexplained');
+    p.classList.toggle('found', Boolean(d) && d.verdict !== 'none' && d.verdict !== 'unexplained');
+  }
+
   render() {
     this.renderInputs();
+    this.renderHeadline();
     const box = clear($('#diagnosis'));
     if (!this.busy) box.dataset.state = this.result ? 'done' : this.stopped ? 'stopped' : this.failure ? 'error' : 'empty';
     if (!this.inputs.measured && this.busy && this.running) {
@@ -432,7 +459,7 @@ export class DiagnosisView {
     const cls = d.verdict === 'none' ? 'verdict ok' : d.verdict === 'unexplained' ? 'verdict unexplained' : 'verdict found';
     return el('div', { class: cls },
       el('p', { class: 'verdict-line', dataset: { testid: 'diagnosis-verdict' } }, el('span', { class: 'muted', text: D.verdictLead }), el('strong', { class: 'verdict-name', text: d.verdict }), el('span', { text: D.dashThen(words) })),
-      (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: D.fittedLead }), D.params(d.verdict_params, paramText)) : null,
+      (d.verdict_params || []).length ? el('p', { class: 'verdict-fitted', dataset: { testid: 'verdict-fitted' } }, el('span', { class: 'muted', text: D.fittedLead }), D.params(d.verdict_params, paramText, d.verdict_params_where)) : null,
       el('p', { class: 'verdict-reason', text: D.why(d.verdict_reason) }),
       this.wayBackLine(d));
   }
@@ -472,7 +499,7 @@ export class DiagnosisView {
       el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.measured }), el('div', { class: 'diag-num', text: D.kwh3(d.measured_kj) })),
       el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.model }), el('div', { class: 'diag-num', text: D.kwh3(d.simulated_kj) })),
       el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.gapBefore }), el('div', { class: 'diag-num', dataset: { testid: 'gap-before' }, text: pct(d.gap_before_pct) })),
-      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: D.gapAfter }), el('div', { class: 'diag-num', dataset: { testid: 'gap-after' }, text: pct(d.gap_after_pct) })));
+      el('div', { class: 'diag-card' }, el('div', { class: 'muted', text: d.verdict_behind_shaft ? D.gapAfterShaft : D.gapAfter }), el('div', { class: 'diag-num', dataset: { testid: 'gap-after' }, text: pct(d.gap_after_pct) })));
   }
 
   sourceLine() {
@@ -485,6 +512,8 @@ export class DiagnosisView {
     const u = this.d.units();
     const facts = [D.distance(d.distance_m, u), D.minutes(d.duration_s), CHANNELS[d.channel] || d.channel];
     if (d.mean_ambient_c !== null && d.mean_ambient_c !== undefined) facts.push(D.ambient(d.mean_ambient_c));
+    // How the file was read, where nothing needs attention (its text encoding): a quiet fact, not a note.
+    facts.push(...(d.facts || []));
     add(box, 
       el('h3', { class: 'diag-trip' }, el('span', { text: d.trip })),
       el('p', { class: 'muted' }, el('span', { text: this.inputs.measured.file }), D.tripFacts(this.d.vehicleName(), facts)),
@@ -506,10 +535,11 @@ export class DiagnosisView {
         { name: D.line.gap, color: SERIES.model, x, y: gap(w.measured_kj, w.simulated_kj), step: true },
         { name: D.line.gapCorrected, color: SERIES.corrected, x, y: gap(w.measured_kj, w.corrected_kj), step: true },
       ] })));
-    add(box, el('h3', { text: D.whereH }), this.whereTable(d));
     if (d.shaft) add(box, el('h3', { text: D.shaftH }), this.shaftBlock(d.shaft));
-    add(box, el('h3', { text: d.shaft ? D.candidatesShaftH : D.candidatesH }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
-      el('p', { class: 'muted small-text', text: D.foldsWindows(d.n_folds, d.n_windows || w.end_time_s.length) }));
+    // The tables, folded below the sentence, the verdict and the plots.
+    add(box, folded('where', D.whereH, this.whereTable(d)));
+    add(box, folded('candidates', d.verdict_behind_shaft ? D.candidatesShaftH : D.candidatesH, this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
+      el('p', { class: 'muted small-text', text: D.foldsWindows(d.n_folds, d.n_windows || w.end_time_s.length) })));
     this.extras(box, d);
   }
 
@@ -615,11 +645,11 @@ export class DiagnosisView {
       el('td', { text: num(r.corrected_kwh, 3) }),
       el('td', { text: pct(r.gap_pct) }),
       el('td', { text: pct(r.gap_after_pct) }))));
-    add(box, el('h3', { text: D.rowsH }), el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
+    add(box, folded('rows', D.rowsH, el('div', { class: 'table-wrap' }, el('table', { class: 'diag-table', dataset: { testid: 'rows' } },
       el('thead', {}, el('tr', {}, D.rowsHead.map((c) => el('th', { scope: 'col', text: c })))),
-      body)));
-    add(box, el('h3', { text: D.candidatesH }), this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
-      el('p', { class: 'muted small-text', text: D.foldsRows(d.n_folds) }));
+      body))));
+    add(box, folded('candidates', D.candidatesH, this.candidatesTable(d.effects, d.verdict_effects, d.verdict_ties || []),
+      el('p', { class: 'muted small-text', text: D.foldsRows(d.n_folds) })));
     if (d.calibration) this.extras(box, d); else this.notes(box, d);
   }
 }

@@ -226,7 +226,7 @@ export const vehicleType = (v) => namesOf(v?.id)?.[1] || '';
 export const DIAG = {
   shaftHead: ['Side', 'Measured', 'Model', 'Gap', 'Part of the battery gap', 'Verdict', 'Gap after (held-out)'],
   whereHead: ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after (held-out)'],
-  candidatesHead: ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after (held-out)', 'At bound'],
+  candidatesHead: ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after, this candidate alone (held-out)', 'At bound'],
   rowsHead: ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'],
   severalFiles: (n, calibrate) => (calibrate
     ? `${n} files chosen: choose trip files of the same car (CSV, joined for the calibration), or one log and its GPX track.`
@@ -254,8 +254,10 @@ export const DIAG = {
   verdictLead: 'Verdict: ',
   dashThen: (words) => ` — ${words}`,
   fittedLead: 'Fitted: ',
-  /** Fitted parameters, `text(p)` each one's `magnitude ± uncertainty`. */
-  params: (ps, text) => ps.map((p) => `${p.name} ${text(p)}`).join('; '),
+  /** Fitted parameters, `text(p)` each one's `magnitude ± uncertainty`, and where each was fitted if `where` says. */
+  params: (ps, text, where = []) => ps.map((p, i) => `${p.name} ${text(p)}${where[i] ? ` (${where[i]})` : ''}`).join('; '),
+  /** The model's one sentence, as a sentence. */
+  headline: (t) => `${t}.`,
   why: (reason) => `Why: ${reason}${/[.!?]$/.test(reason) ? '' : '.'}`,
   wayBackLead: 'With the way back: ',
   inParens: (t) => ` (${t})`,
@@ -269,8 +271,9 @@ export const DIAG = {
   measured: 'Measured',
   kwh3: (kj) => `${num(kwh(kj), 3)} kWh`,
   model: 'Model',
-  gapBefore: 'Gap before (measured − model)',
-  gapAfter: 'Gap after the verdict’s correction (held-out)',
+  gapBefore: 'Gap before: (measured − model) / measured',
+  gapAfter: 'Whole-trip gap after the verdict’s correction (held-out)',
+  gapAfterShaft: 'Whole-trip gap after the verdict’s fits on both sides of the motor shaft (held-out)',
   fromLink: 'Recomputed from the 1 Hz copy in the link (the original log is not in the link).',
   fromStorage: 'Recomputed from the 1 Hz copy saved in this browser (the original log is not kept).',
   distance: (m, u) => `${num(m * u.dist.f, 2)} ${u.dist.name}`,
@@ -283,7 +286,7 @@ export const DIAG = {
   gapTitle: (window) => `Gap per ${window} s window (kJ), measured − model`,
   whereH: 'Where the gap is',
   shaftH: 'Split at the motor shaft',
-  candidatesShaftH: 'Candidate effects for the whole gap (best first)',
+  candidatesShaftH: 'Candidate effects for the whole gap, without the split at the shaft (best first; other fits than the verdict’s)',
   candidatesH: 'Candidate effects (best first)',
   foldsWindows: (folds, windows) => `Each effect is fitted on ${folds || 'several'} folds of the ${windows} windows and scored on the windows left out (held-out). “Lowers the held-out error” compares with the model as it is.`,
   discrepancy: (kj) => `of which the calibration’s discrepancy term: ${fix(kj, 0)} kJ`,
