@@ -224,8 +224,8 @@ export const vehicleType = (v) => namesOf(v?.id)?.[1] || '';
 
 /** The diagnosis view's words; the figures in them come from the model's diagnosis. */
 export const DIAG = {
-  shaftHead: ['Side', 'Measured', 'Model', 'Gap', 'Part of the battery gap', 'Verdict', 'Gap after (held-out)'],
-  whereHead: ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after (held-out)'],
+  shaftHead: ['Side', 'Measured', 'Model', 'Gap on this side', 'Part of the battery gap', 'Verdict', 'Gap after on this side (held-out)'],
+  whereHead: ['Where', 'Time (min:s)', 'Measured', 'Model', 'Gap', 'Share', 'Gap after the verdict’s correction (held-out)'],
   candidatesHead: ['#', 'Effect', 'Magnitude ± uncertainty', 'Lowers the held-out error by', 'Consistency (z)', 'Gap after, this candidate alone (held-out)', 'At bound'],
   rowsHead: ['Route', 'Quantity', 'Measured (kWh)', 'Model (kWh)', 'Corrected (kWh)', 'Gap', 'Gap after'],
   severalFiles: (n, calibrate) => (calibrate

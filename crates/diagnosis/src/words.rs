@@ -142,7 +142,7 @@ fn more_or_less(measured_kj: f64, simulated_kj: f64) -> String {
 /// The verdict's effects in words, joined by "and" (a pair, or one effect
 /// on each side of the motor shaft).
 fn effect_phrases(s: &Said, first: EffectKind) -> String {
-    let mut parts: Vec<String> = s.params.iter().filter_map(|p| EffectKind::from_name(&p.name).map(|e| phrase(e, p.magnitude, p.uncertainty, s.mean_ambient_c))).collect();
+    let mut parts: Vec<String> = s.params.iter().filter_map(|p| EffectKind::from_name(&p.name).map(|e| phrase(e, p.magnitude, p.uncertainty, s.mean_ambient_c, used_more(s)))).collect();
     if parts.is_empty() {
         parts.push(bare(first));
     }
@@ -154,7 +154,12 @@ fn tie_phrase(s: &Said, e: EffectKind) -> String {
     s.candidates
         .iter()
         .find(|c| c.params.len() == 1 && c.params[0].name == e.name())
-        .map_or_else(|| bare(e), |c| phrase(e, c.params[0].magnitude, c.params[0].uncertainty, s.mean_ambient_c))
+        .map_or_else(|| bare(e), |c| phrase(e, c.params[0].magnitude, c.params[0].uncertainty, s.mean_ambient_c, used_more(s)))
+}
+
+/// Whether the car used more than the model predicted.
+fn used_more(s: &Said) -> bool {
+    s.measured_kj >= s.simulated_kj
 }
 
 /// An effect in words without a size.
@@ -179,8 +184,10 @@ fn bare(e: EffectKind) -> String {
 
 /// An effect of size `m` (± `u`, in the effect's unit) in words: its size
 /// in everyday units, rounded ("about"), and what a driver may recognise it
-/// as. `ambient_c` says what an extra load most likely is.
-pub fn phrase(e: EffectKind, m: f64, u: f64, ambient_c: Option<f64>) -> String {
+/// as. `ambient_c` says what an extra load most likely is; `more`, that the
+/// car used more than predicted (a share of braking recovered is then
+/// "only" that share: less than the model's).
+pub fn phrase(e: EffectKind, m: f64, u: f64, ambient_c: Option<f64>, more: bool) -> String {
     let pm = |text: String, extra: &str| -> String {
         let mut inner: Vec<String> = Vec::new();
         if !text.is_empty() {
@@ -234,7 +241,7 @@ pub fn phrase(e: EffectKind, m: f64, u: f64, ambient_c: Option<f64>) -> String {
             let (how, why) = if p >= 0.0 { ("harder", "pressure, cold or wet roads?") } else { ("more easily", "") };
             format!("tyres rolling about {} % {how}{}", about(p.abs()), pm(unc(100.0 * u, " %"), why))
         }
-        EffectKind::RegenFraction => format!("recovering about {} % of the braking energy{}", about(100.0 * m), pm(unc(100.0 * u, " %"), "")),
+        EffectKind::RegenFraction => format!("recovering {}about {} % of the braking energy{}", if more { "only " } else { "" }, about(100.0 * m), pm(unc(100.0 * u, " %"), "")),
         EffectKind::MotorEfficiency => factor("motor and inverter losses", "higher", "lower", ""),
         EffectKind::DrivelineLoss => factor("losses in the gears and driveline", "higher", "lower", ""),
         EffectKind::BatteryResistance => factor("a battery resistance", "higher", "lower", "a cold or aged battery?"),
@@ -369,7 +376,7 @@ mod tests {
             ("aero_drag", 1.3, 0.05, "about 30 % more air drag (± 5 %; a roof box, open windows?)"),
             ("rolling_resistance", 1.35, 0.19, "tyres rolling about 35 % harder (± 20 %; pressure, cold or wet roads?)"),
             ("rolling_resistance", 0.9, 0.0, "tyres rolling about 10 % more easily"),
-            ("regen_fraction", 0.589, 0.045, "recovering about 59 % of the braking energy (± 5 %)"),
+            ("regen_fraction", 0.589, 0.045, "recovering only about 59 % of the braking energy (± 5 %)"),
             ("motor_efficiency", 1.4, 0.1, "motor and inverter losses about 40 % higher (± 10 %)"),
             ("driveline_loss", 1.5, 0.2, "losses in the gears and driveline about 50 % higher (± 20 %)"),
             ("battery_resistance", 1.8, 0.3, "a battery resistance about 80 % higher (± 30 %; a cold or aged battery?)"),
@@ -390,7 +397,7 @@ mod tests {
     fn a_pair_and_a_tie_are_said_as_such() {
         let pair = [p("accessory_power", 1609.0, 208.0), p("regen_fraction", 0.807, 0.032)];
         let s = say(&said("accessory_power", &pair, &[], &[], Some(3.0)));
-        assert!(s.ends_with("most likely about 1.6 kW of extra load, at 3 °C probably cabin heating (± 0.2 kW) and recovering about 81 % of the braking energy (± 3 %)"), "{s}");
+        assert!(s.ends_with("most likely about 1.6 kW of extra load, at 3 °C probably cabin heating (± 0.2 kW) and recovering only about 81 % of the braking energy (± 3 %)"), "{s}");
         let tyres = [p("rolling_resistance", 1.2, 0.05)];
         let cands = [single("rolling_resistance", 1.2, 0.05), single("headwind", 3.2, 0.6)];
         let s = say(&said("rolling_resistance", &tyres, &[EffectKind::Headwind], &cands, Some(16.0)));
