@@ -118,8 +118,11 @@ pub fn say(s: &Said) -> String {
             if s.ties.is_empty() {
                 out += &format!("most likely {named}");
             } else {
-                let ties: Vec<String> = s.ties.iter().map(|t| tie_phrase(s, *t)).collect();
-                out += &format!("either {named} or {}", ties.join(" or "));
+                // "either A or B", "either A, B or C"
+                let mut all: Vec<String> = vec![named];
+                all.extend(s.ties.iter().map(|t| tie_phrase(s, *t)));
+                let last = all.pop().unwrap_or_default();
+                out += &format!("either {} or {last}", all.join(", "));
                 if let Some(h) = tie_hint(s.verdict, s.ties) {
                     out += &format!("; {} would tell them apart", h.short);
                 }
@@ -403,6 +406,9 @@ mod tests {
         let s = say(&said("rolling_resistance", &tyres, &[EffectKind::Headwind], &cands, Some(16.0)));
         assert!(s.ends_with("either tyres rolling about 20 % harder (± 5 %; pressure, cold or wet roads?) or a headwind of about 3.2 m/s (± 0.6 m/s); the same road driven the other way would tell them apart"), "{s}");
         no_code_names(&s);
+        // Three: "either A, B or C".
+        let s = say(&said("rolling_resistance", &tyres, &[EffectKind::Headwind, EffectKind::AeroDrag], &cands, Some(16.0)));
+        assert!(s.contains("either tyres rolling about 20 % harder (± 5 %; pressure, cold or wet roads?), a headwind of about 3.2 m/s (± 0.6 m/s) or more air drag; the same road"), "{s}");
         // A tie the candidates do not list is named without a size.
         let s = say(&said("rolling_resistance", &tyres, &[EffectKind::AeroDrag], &[], Some(16.0)));
         assert!(s.contains("or more air drag; a drive at other speeds (town and motorway) would tell them apart"), "{s}");
