@@ -67,6 +67,7 @@ impl MeasuredTrip {
             columns: first.columns.clone(),
             ignored: Vec::new(),
             parts: Vec::with_capacity(trips.len()),
+            facts: Vec::new(),
             notes: vec![format!("{} trips joined end to end, {} s apart: {}", trips.len(), show(JOIN_GAP_S), list.join(", "))],
         };
         for (what, has, kept) in [("ambient temperature", &has_ambient as &dyn Fn(&MeasuredTrip) -> bool, keep_ambient), ("SoC", &has_soc, keep_soc), ("motor torque", &has_torque, keep_torque), ("engine speed", &has_engine_speed, keep_engine_speed)] {
@@ -146,6 +147,7 @@ impl MeasuredTrip {
                     columns: self.columns.clone(),
                     ignored: Vec::new(),
                     notes: Vec::new(),
+                    facts: Vec::new(),
                     parts: Vec::new(),
                 }
             })

@@ -306,7 +306,7 @@ pub(super) fn parse_text(file: &str, text: &str, need: Needs) -> Result<Measured
     if !parts.is_empty() && (parts[0] != 0 || !increasing || parts.last().is_some_and(|&k| k >= time_s.len())) {
         return Err(Error::line(file, parts_line, format!("# parts: expected increasing sample indices from 0, each below the {} samples read", time_s.len())));
     }
-    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes, parts })
+    Ok(MeasuredTrip { name, file: file.to_string(), time_s, time_origin_s, speed_mps, grade_pct, elevation_m, ambient_c, battery_power_w, fuel, soc_pct, motor_torque_nm, engine_speed_rad_s, columns, ignored, notes, facts: Vec::new(), parts })
 }
 
 /// Classifies the headers and picks the columns to read: the first of each
