@@ -36,6 +36,24 @@ pub struct Flows {
     pub start_j: f64,
 }
 
+/// The number of powers in [`Flows::powers`].
+pub const N_POWERS: usize = 24;
+
+impl Flows {
+    /// Every power of the step (all but `start_j`), in field order: the
+    /// ledger adds them × dt as one array (`sim`), which the compiler turns
+    /// into vector arithmetic.
+    #[inline(always)]
+    pub fn powers(&self) -> [f64; N_POWERS] {
+        [
+            self.road_load, self.grade, self.inertia, self.tractive, self.friction, self.dl_out, self.dl_loss, self.dl_in,
+            self.trans_out, self.trans_loss, self.trans_in, self.engine_shaft, self.motor_mech, self.motor_loss, self.motor_elec,
+            self.accessory, self.batt_term, self.batt_loss, self.batt_int, self.eng_idle, self.eng_decel, self.eng_out,
+            self.eng_loss, self.fuel,
+        ]
+    }
+}
+
 /// State carried from step to step.
 #[derive(Debug, Clone)]
 pub struct State {

@@ -12,6 +12,7 @@ use crate::units::*;
 use crate::model::Form;
 use crate::vehicle::{PowertrainKind, Vehicle};
 
+use crate::flows::N_POWERS;
 pub use crate::flows::{Flows, NotDrivable, NotDrivableWhy, State, Warning, WarningKind, Warnings};
 
 /// One step of the per-node series (for plots and the diagnosis).
@@ -157,8 +158,25 @@ pub struct SimResult {
     pub trace: Vec<Step>,
 }
 
+/// The Appendix A row of each power of [`Flows::powers`], in its order.
+const POWER_ROWS: [Row; N_POWERS] = [
+    Row::RoadLoad, Row::Grade, Row::Inertia, Row::Tractive, Row::FrictionBrakeLoss, Row::DrivelineOut, Row::DrivelineLoss,
+    Row::DrivelineIn, Row::TransmissionOut, Row::TransmissionLoss, Row::TransmissionIn, Row::EngineShaft, Row::MotorMech,
+    Row::MotorLoss, Row::MotorElectric, Row::AccessoryLoad, Row::BatteryTerminal, Row::BatteryLoss, Row::BatteryInternal,
+    Row::EngineIdleLoss, Row::EngineDecelLoss, Row::EngineOut, Row::EngineLoss, Row::Fuel,
+];
+/// `Row::Fuel`'s place in [`POWER_ROWS`].
+const FUEL: usize = N_POWERS - 1;
+
+
 struct Run {
-    ledger: Ledger,
+    /// The ledger's energies, J, per case (propel, brake, idle) and power
+    /// of `Flows::powers` (rows `POWER_ROWS`), each added to as the
+    /// ledger's own row would be, in the same order; `Run::ledger` makes
+    /// the ledger of them.
+    energy_j: [[f64; N_POWERS]; 3],
+    /// Engine start energy per case, J (`Row::EngineStartLoss`).
+    start_j: [f64; 3],
     state: State,
     warnings: Warnings,
     trace: Vec<Step>,
@@ -177,7 +195,8 @@ struct Run {
 /// Runs the node loop once from an initial SOC.
 fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool, engine: Option<&EngineSpeedLog>) -> Run {
     let mut r = Run {
-        ledger: Ledger::default(),
+        energy_j: [[0.0; N_POWERS]; 3],
+        start_j: [0.0; 3],
         state: State::new(soc_i),
         warnings: Warnings::default(),
         trace: if record { Vec::with_capacity(route.nodes.len() * 2) } else { Vec::new() },
@@ -191,12 +210,11 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool, engine: Option<&Eng
         fuel_by_drive_j: [0.0; 4],
         steps: 0,
     };
-    match engine {
-        None => for_each_demand(v, route, |d, kin| r.step(v, d, kin, record)),
-        Some(log) => for_each_demand(v, route, |d, kin| {
-            let d = Demand { engine_rad_s: log.mean_rad_s(d.time_s - d.dt_s, d.time_s), ..*d };
-            r.step(v, &d, kin, record)
-        }),
+    // One loop per powertrain, each with its step inlined.
+    match v.kind {
+        PowertrainKind::Bev => r.drive(v, route, record, engine, powertrain::bev::step),
+        PowertrainKind::Conventional => r.drive(v, route, record, engine, powertrain::conventional::step),
+        PowertrainKind::Phev => r.drive(v, route, record, engine, powertrain::phev::step),
     }
     r
 }
@@ -292,63 +310,68 @@ fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
     if v.kind == PowertrainKind::Conventional {
         return soc_i; // no battery
     }
-    let mut state = State::new(soc_i);
-    let mut warnings = Warnings::default();
-    for d in demands {
-        if v.kind == PowertrainKind::Phev {
-            powertrain::phev::step(v, &mut state, d, &mut warnings);
-        } else {
-            powertrain::bev::step(v, &mut state, d, &mut warnings);
+    let soc_after = |step: fn(&Vehicle, &mut State, &Demand, &mut Warnings) -> Flows| {
+        let mut state = State::new(soc_i);
+        let mut warnings = Warnings::default();
+        for d in demands {
+            step(v, &mut state, d, &mut warnings);
         }
+        state.soc_pct
+    };
+    if v.kind == PowertrainKind::Phev {
+        soc_after(powertrain::phev::step)
+    } else {
+        soc_after(powertrain::bev::step)
     }
-    state.soc_pct
 }
 
 impl Run {
+    /// Steps the whole route with one powertrain's `step` (inlined: one
+    /// loop per powertrain), with a logged engine speed if given.
     #[inline(always)]
+    fn drive(&mut self, v: &Vehicle, route: &Route, record: bool, engine: Option<&EngineSpeedLog>, step: impl Fn(&Vehicle, &mut State, &Demand, &mut Warnings) -> Flows) {
+        for_each_demand(v, route, |d, kin| {
+            let logged;
+            let d = match engine {
+                Some(log) => {
+                    logged = Demand { engine_rad_s: log.mean_rad_s(d.time_s - d.dt_s, d.time_s), ..*d };
+                    &logged
+                }
+                None => d,
+            };
+            let f = step(v, &mut self.state, d, &mut self.warnings);
+            self.account(v, d, &f, kin, record);
+        });
+    }
+
+    /// The ledger of the run (Appendix A), from `energy_j` and `start_j`.
+    fn ledger(&self) -> Ledger {
+        let mut l = Ledger::default();
+        for c in 0..3 {
+            for (k, row) in POWER_ROWS.iter().enumerate() {
+                l.j[*row as usize][c] = self.energy_j[c][k];
+            }
+            l.j[Row::EngineStartLoss as usize][c] = self.start_j[c];
+        }
+        l
+    }
+
+    /// Adds a step's flows `f` to the ledger, the accounting and the trace.
     /// `kin` = [start speed, end speed, acceleration, grade %] of the step.
-    fn step(&mut self, v: &Vehicle, d: &Demand, kin: [f64; 4], record: bool) {
+    #[inline(always)]
+    fn account(&mut self, v: &Vehicle, d: &Demand, f: &Flows, kin: [f64; 4], record: bool) {
         let [va, vb, accel, grade] = kin;
         self.steps += 1;
-        let f = match v.kind {
-            PowertrainKind::Bev => powertrain::bev::step(v, &mut self.state, d, &mut self.warnings),
-            PowertrainKind::Conventional => powertrain::conventional::step(v, &mut self.state, d, &mut self.warnings),
-            PowertrainKind::Phev => powertrain::phev::step(v, &mut self.state, d, &mut self.warnings),
-        };
         let dt = d.dt_s;
         let c = d.case;
-        let l = &mut self.ledger;
-        let rows: [(Row, f64); 24] = [
-            (Row::RoadLoad, f.road_load),
-            (Row::Grade, f.grade),
-            (Row::Inertia, f.inertia),
-            (Row::Tractive, f.tractive),
-            (Row::FrictionBrakeLoss, f.friction),
-            (Row::DrivelineOut, f.dl_out),
-            (Row::DrivelineLoss, f.dl_loss),
-            (Row::DrivelineIn, f.dl_in),
-            (Row::TransmissionOut, f.trans_out),
-            (Row::TransmissionLoss, f.trans_loss),
-            (Row::TransmissionIn, f.trans_in),
-            (Row::EngineShaft, f.engine_shaft),
-            (Row::MotorMech, f.motor_mech),
-            (Row::MotorLoss, f.motor_loss),
-            (Row::MotorElectric, f.motor_elec),
-            (Row::AccessoryLoad, f.accessory),
-            (Row::BatteryTerminal, f.batt_term),
-            (Row::BatteryLoss, f.batt_loss),
-            (Row::BatteryInternal, f.batt_int),
-            (Row::EngineIdleLoss, f.eng_idle),
-            (Row::EngineDecelLoss, f.eng_decel),
-            (Row::EngineOut, f.eng_out),
-            (Row::EngineLoss, f.eng_loss),
-            (Row::Fuel, f.fuel),
-        ];
-        for (row, p) in rows {
-            l.add(row, c, p * dt);
+        let p = f.powers();
+        let e = &mut self.energy_j[c as usize];
+        for k in 0..N_POWERS {
+            e[k] += p[k] * dt;
         }
-        l.add(Row::EngineStartLoss, c, f.start_j);
-        l.add(Row::Fuel, c, f.start_j);
+        // After the fuel power's energy, as the ledger's Fuel row had it.
+        e[FUEL] += f.start_j;
+        self.start_j[c as usize] += f.start_j;
 
         let st = &self.state;
         self.time_s += dt;
@@ -533,7 +556,8 @@ pub fn charge_balance(v: &Vehicle, route: &Route) -> (f64, bool) {
     (best.0, best.1.abs() <= CHARGE_BALANCE_TOL_PCT)
 }
 
-fn finish(v: &Vehicle, route: &Route, mut r: Run, charge_balanced: Option<bool>) -> SimResult {
+fn finish(v: &Vehicle, route: &Route, r: Run, charge_balanced: Option<bool>) -> SimResult {
+    let mut ledger = r.ledger();
     // Charger (Eq 3-53). Thesis form, as Table A-1: each drive case's own
     // internal energy, drawn (> 0) through the charger, E/η, and returned
     // (< 0) through it, E·η (A-1's brake column: −1271 → −1106 kJ), so that
@@ -543,7 +567,7 @@ fn finish(v: &Vehicle, route: &Route, mut r: Run, charge_balanced: Option<bool>)
     if let Some(b) = &v.battery {
         let eta = b.charger_efficiency;
         let cases = [Case::Propel, Case::Brake, Case::Idle];
-        let int = cases.map(|c| r.ledger.get(Row::BatteryInternal, c));
+        let int = cases.map(|c| ledger.get(Row::BatteryInternal, c));
         let grid: [f64; 3] = match v.model.charger {
             Form::Thesis => int.map(|e| if e >= 0.0 { e / eta } else { e * eta }),
             Form::Default => {
@@ -556,14 +580,14 @@ fn finish(v: &Vehicle, route: &Route, mut r: Run, charge_balanced: Option<bool>)
             }
         };
         for (i, c) in cases.into_iter().enumerate() {
-            r.ledger.add(Row::GridElectric, c, grid[i]);
-            r.ledger.add(Row::ChargingLoss, c, grid[i] - int[i]);
+            ledger.add(Row::GridElectric, c, grid[i]);
+            ledger.add(Row::ChargingLoss, c, grid[i] - int[i]);
         }
     }
     let position = v.control.as_ref().map(|c| c.motor_position);
     let rows = balance::rows(v.kind, position);
     let checks = balance::checks(v.kind, position);
-    let l = &r.ledger;
+    let l = &ledger;
     let fuel_j = l.net(Row::Fuel);
     let e_int_j = r.state.e_int_j;
     // The route's grid energy is Eq 3-53 on the battery's net energy, as

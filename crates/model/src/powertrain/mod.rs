@@ -84,7 +84,7 @@ pub fn wheels_to_shaft(v: &Vehicle, d: &Demand, absorb_limit_w: f64, extra_loss_
 
 /// Motor, accessories and battery for a mechanical motor power at a motor
 /// speed (3.3.4, 3.3.3, 3.3.5); updates SOC. Shared by BEV and PHEV.
-#[inline]
+#[inline(always)]
 pub fn electric_side(v: &Vehicle, st: &mut State, f: &mut Flows, motor_rad_s: f64, d: &Demand, w: &mut Warnings) {
     let (Some(m), Some(b)) = (&v.motor, &v.battery) else { return };
     let torque = if motor_rad_s > 1e-9 { f.motor_mech / motor_rad_s } else { 0.0 };
