@@ -95,9 +95,22 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                     }
                 }
                 width = cols.len();
+                // One row a line, at most: no reallocation while they are read.
+                let rows = memchr::memchr_iter(b'\n', text.as_bytes()).count() + 1;
+                vals.reserve(rows.min(MAX_NODES) * width);
+                lines.reserve(rows.min(MAX_NODES));
                 header = Some((line_no, cols));
             }
             Some((_, cols)) => {
+                if lines.len() >= MAX_NODES {
+                    return Err(Error::line(file, line_no, format!("more than {MAX_NODES} rows")));
+                }
+                let at = vals.len();
+                if plain_numbers(line, cols, &mut vals) {
+                    lines.push(line_no);
+                    continue;
+                }
+                vals.truncate(at); // read it cell by cell, with the errors
                 crate::csv::split_cells(line, ',', &mut cells);
                 if cells.len() != cols.len() {
                     return Err(Error::line(file, line_no, format!("expected {} values, found {}", cols.len(), cells.len())));
@@ -113,9 +126,6 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                         return Err(Error::line(file, line_no, format!("column {}: expected a finite number, got `{c}`", k + 1)));
                     }
                     vals.push(v);
-                }
-                if lines.len() >= MAX_NODES {
-                    return Err(Error::line(file, line_no, format!("more than {MAX_NODES} rows")));
                 }
                 lines.push(line_no);
             }
@@ -168,13 +178,19 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                     return Err(Error::line(file, lines[k], format!("time must increase, got {} s after {} s", ts[k], ts[k - 1])));
                 }
             }
-            // Distance of each sample, for elevation -> grade.
-            let mut x = vec![0.0; ts.len()];
-            for k in 1..ts.len() {
-                x[k] = x[k - 1] + 0.5 * (speed_mps[k - 1] + speed_mps[k]) * (ts[k] - ts[k - 1]);
-            }
-            let grades = grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
-            Route::from_cycle(name, &ts, &speed_mps, Some(&grades)).map_err(|e| match e {
+            // Without a grade or elevation column the cycle is flat (no
+            // grade column to build).
+            let grades = if grade.is_none() && elev.is_none() {
+                None
+            } else {
+                // Distance of each sample, for elevation -> grade.
+                let mut x = vec![0.0; ts.len()];
+                for k in 1..ts.len() {
+                    x[k] = x[k - 1] + 0.5 * (speed_mps[k - 1] + speed_mps[k]) * (ts[k] - ts[k - 1]);
+                }
+                Some(grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?)
+            };
+            Route::from_cycle(name, &ts, &speed_mps, grades.as_deref()).map_err(|e| match e {
                 Error::Input { message, .. } => Error::input(file, message),
                 other => other,
             })
@@ -182,6 +198,33 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
         (Some(_), Some(_)) => Err(Error::line(file, hline, "give either a distance column (nodes) or a time column (drive cycle), not both")),
         (None, None) => Err(Error::line(file, hline, "no distance or time column: expected distance_m (nodes) or time_s (drive cycle)")),
     }
+}
+
+/// The values of a plain row (`number,number,…`: finite numbers only, no
+/// quotes, spaces or text columns), parsed straight from the line's bytes
+/// into `out`: the common row, without cutting it into cells first. False
+/// for any other row (which `out` may then hold part of), which the caller
+/// reads cell by cell; the numbers are the same either way (`parse` is
+/// `parse_partial` that used the whole cell).
+fn plain_numbers(line: &str, cols: &[Col], out: &mut Vec<f64>) -> bool {
+    let mut b = line.as_bytes();
+    for (k, c) in cols.iter().enumerate() {
+        if *c == Col::Ignored {
+            return false;
+        }
+        let Ok((v, used)) = fast_float2::parse_partial::<f64, _>(b) else { return false };
+        if !v.is_finite() {
+            return false;
+        }
+        out.push(v);
+        b = &b[used..];
+        match b.split_first() {
+            Some((b',', rest)) if k + 1 < cols.len() => b = rest,
+            None if k + 1 == cols.len() => {}
+            _ => return false,
+        }
+    }
+    true
 }
 
 /// Grade per row: the grade column, or the elevation change to the next row
