@@ -63,8 +63,8 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
     }
     let mut name: Option<String> = None;
     let mut header: Option<(usize, Vec<Col>)> = None;
-    // The rows' values, `width` per row (the header's columns), and each row's line.
-    let (mut vals, mut lines, mut width) = (Vec::<f64>::new(), Vec::<usize>::new(), 0);
+    // The rows' values, a column per header column, and each row's line.
+    let (mut columns, mut lines) = (Vec::<Vec<f64>>::new(), RowLines::default());
     let mut cells: Vec<&str> = Vec::new();
     for (i, raw) in crate::csv::lines(text).enumerate() {
         let line_no = i + 1;
@@ -94,30 +94,28 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                         }
                     }
                 }
-                width = cols.len();
                 // One row a line, at most: no reallocation while they are read.
-                let rows = memchr::memchr_iter(b'\n', text.as_bytes()).count() + 1;
-                vals.reserve(rows.min(MAX_NODES) * width);
-                lines.reserve(rows.min(MAX_NODES));
+                let rows = (memchr::memchr_iter(b'\n', text.as_bytes()).count() + 1).min(MAX_NODES);
+                columns = cols.iter().map(|_| Vec::with_capacity(rows)).collect();
                 header = Some((line_no, cols));
             }
             Some((_, cols)) => {
                 if lines.len() >= MAX_NODES {
                     return Err(Error::line(file, line_no, format!("more than {MAX_NODES} rows")));
                 }
-                let at = vals.len();
-                if plain_numbers(line, cols, &mut vals) {
+                if plain_numbers(line, cols, &mut columns) {
                     lines.push(line_no);
                     continue;
                 }
-                vals.truncate(at); // read it cell by cell, with the errors
+                // Read it cell by cell, with the errors.
+                columns.iter_mut().for_each(|c| c.truncate(lines.len()));
                 crate::csv::split_cells(line, ',', &mut cells);
                 if cells.len() != cols.len() {
                     return Err(Error::line(file, line_no, format!("expected {} values, found {}", cols.len(), cells.len())));
                 }
                 for (k, c) in cells.iter().enumerate() {
                     if cols[k] == Col::Ignored {
-                        vals.push(0.0);
+                        columns[k].push(0.0);
                         continue;
                     }
                     let c = crate::csv::unquote(c);
@@ -125,7 +123,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                     if !v.is_finite() {
                         return Err(Error::line(file, line_no, format!("column {}: expected a finite number, got `{c}`", k + 1)));
                     }
-                    vals.push(v);
+                    columns[k].push(v);
                 }
                 lines.push(line_no);
             }
@@ -150,32 +148,39 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
         _ => 1.0,
     };
     let name = name.unwrap_or_else(|| super::route_name_from_file(file, "csv"));
-    let col = |c: usize| vals.iter().skip(c).step_by(width);
-    let speed_mps: Vec<f64> = col(speed).map(|v| v * scale(speed)).collect();
+    // A column in SI units, taken out of `columns`.
+    let mut take = |c: usize| {
+        let mut v = std::mem::take(&mut columns[c]);
+        let s = scale(c);
+        v.iter_mut().for_each(|x| *x *= s);
+        v
+    };
+    let speed_mps = take(speed);
     for (k, v) in speed_mps.iter().enumerate() {
         if *v < 0.0 {
-            return Err(Error::line(file, lines[k], format!("speed must not be negative, got {v} m/s")));
+            return Err(Error::line(file, lines.line(k), format!("speed must not be negative, got {v} m/s")));
         }
     }
     match (dist, time) {
         (Some(d), None) => {
-            let x: Vec<f64> = col(d).map(|v| v * scale(d)).collect();
-            let grades = grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?;
+            let x = take(d);
+            let elevation = elev.map(|e| (e, scale(e)));
+            let grades = grade_column(&columns, grade, elevation, &x, file, &lines)?;
             let nodes: Vec<Node> = (0..lines.len())
-                .map(|k| Node { distance_m: x[k], speed_mps: speed_mps[k], grade_pct: grades[k], idle_s: idle.map_or(0.0, |i| vals[k * width + i]) })
+                .map(|k| Node { distance_m: x[k], speed_mps: speed_mps[k], grade_pct: grades[k], idle_s: idle.map_or(0.0, |i| columns[i][k]) })
                 .collect();
             let r = Route { name, nodes };
-            r.validate(file, Some(&lines))?;
+            r.validate(file, Some(&lines.all()))?;
             Ok(r)
         }
         (None, Some(t)) => {
             if idle.is_some() {
                 return Err(Error::line(file, hline, "a drive cycle (time_s) has no idle column: standing still is rows with speed 0"));
             }
-            let ts: Vec<f64> = col(t).map(|v| v * scale(t)).collect();
+            let ts = take(t);
             for k in 1..ts.len() {
                 if !(ts[k] > ts[k - 1]) {
-                    return Err(Error::line(file, lines[k], format!("time must increase, got {} s after {} s", ts[k], ts[k - 1])));
+                    return Err(Error::line(file, lines.line(k), format!("time must increase, got {} s after {} s", ts[k], ts[k - 1])));
                 }
             }
             // Without a grade or elevation column the cycle is flat (no
@@ -188,7 +193,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
                 for k in 1..ts.len() {
                     x[k] = x[k - 1] + 0.5 * (speed_mps[k - 1] + speed_mps[k]) * (ts[k] - ts[k - 1]);
                 }
-                Some(grade_column(&vals, width, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?)
+                Some(grade_column(&columns, grade, elev.map(|e| (e, scale(e))), &x, file, &lines)?)
             };
             Route::from_cycle(name, &ts, &speed_mps, grades.as_deref()).map_err(|e| match e {
                 Error::Input { message, .. } => Error::input(file, message),
@@ -206,7 +211,7 @@ pub fn parse(file: &str, text: &str) -> Result<Route> {
 /// for any other row (which `out` may then hold part of), which the caller
 /// reads cell by cell; the numbers are the same either way (`parse` is
 /// `parse_partial` that used the whole cell).
-fn plain_numbers(line: &str, cols: &[Col], out: &mut Vec<f64>) -> bool {
+fn plain_numbers(line: &str, cols: &[Col], out: &mut [Vec<f64>]) -> bool {
     let mut b = line.as_bytes();
     for (k, c) in cols.iter().enumerate() {
         if *c == Col::Ignored {
@@ -216,7 +221,7 @@ fn plain_numbers(line: &str, cols: &[Col], out: &mut Vec<f64>) -> bool {
         if !v.is_finite() {
             return false;
         }
-        out.push(v);
+        out[k].push(v);
         b = &b[used..];
         match b.split_first() {
             Some((b',', rest)) if k + 1 < cols.len() => b = rest,
@@ -227,22 +232,55 @@ fn plain_numbers(line: &str, cols: &[Col], out: &mut Vec<f64>) -> bool {
     true
 }
 
+/// The file line of each data row, kept as the rows where a run of
+/// consecutive lines starts (blank and comment lines between rows are few):
+/// a few bytes instead of a number per row.
+#[derive(Default)]
+struct RowLines {
+    /// (row, its line) where each run starts.
+    runs: Vec<(usize, usize)>,
+    rows: usize,
+}
+
+impl RowLines {
+    fn push(&mut self, line: usize) {
+        match self.runs.last() {
+            Some(&(r, l)) if l + (self.rows - r) == line => {}
+            _ => self.runs.push((self.rows, line)),
+        }
+        self.rows += 1;
+    }
+    fn len(&self) -> usize {
+        self.rows
+    }
+    fn is_empty(&self) -> bool {
+        self.rows == 0
+    }
+    fn line(&self, row: usize) -> usize {
+        let (r, l) = self.runs[self.runs.partition_point(|&(r, _)| r <= row) - 1];
+        l + (row - r)
+    }
+    fn all(&self) -> Vec<usize> {
+        (0..self.rows).map(|k| self.line(k)).collect()
+    }
+}
+
 /// Grade per row: the grade column, or the elevation change to the next row
 /// over the distance to it (the last row repeats the previous grade).
-fn grade_column(vals: &[f64], width: usize, grade: Option<usize>, elev: Option<(usize, f64)>, x: &[f64], file: &str, lines: &[usize]) -> Result<Vec<f64>> {
+fn grade_column(columns: &[Vec<f64>], grade: Option<usize>, elev: Option<(usize, f64)>, x: &[f64], file: &str, lines: &RowLines) -> Result<Vec<f64>> {
     let n = lines.len();
     if let Some(g) = grade {
-        return Ok(vals.iter().skip(g).step_by(width).copied().collect());
+        return Ok(columns[g].clone());
     }
     let Some((e, s)) = elev else {
         return Ok(vec![0.0; n]);
     };
-    let z: Vec<f64> = vals.iter().skip(e).step_by(width).map(|v| v * s).collect();
+    let z: Vec<f64> = columns[e].iter().map(|v| v * s).collect();
     let mut out = vec![0.0; n];
     for k in 0..n.saturating_sub(1) {
         let dx = x[k + 1] - x[k];
         out[k] = if dx > 0.0 { (z[k + 1] - z[k]) / dx * 100.0 } else if z[k + 1] != z[k] {
-            return Err(Error::line(file, lines[k + 1], "elevation changes over zero distance"));
+            return Err(Error::line(file, lines.line(k + 1), "elevation changes over zero distance"));
         } else {
             0.0
         };
