@@ -168,6 +168,43 @@ const POWER_ROWS: [Row; N_POWERS] = [
 /// `Row::Fuel`'s place in [`POWER_ROWS`].
 const FUEL: usize = N_POWERS - 1;
 
+/// Which powers of [`POWER_ROWS`] the ledger adds for a powertrain: the
+/// rows its balance reports (`balance::rows`, checked by a test below).
+/// The others are zero in every step of that powertrain (a BEV has no
+/// engine, a conventional car no battery), and a sum that starts at +0 is
+/// the same with or without adding zeros, so leaving them out changes no
+/// value; it saves their arithmetic in every step.
+const fn powers_of(rows: &[Row]) -> [bool; N_POWERS] {
+    let mut mask = [false; N_POWERS];
+    let mut k = 0;
+    while k < N_POWERS {
+        let mut i = 0;
+        while i < rows.len() {
+            if rows[i] as usize == POWER_ROWS[k] as usize {
+                mask[k] = true;
+            }
+            i += 1;
+        }
+        k += 1;
+    }
+    mask
+}
+const BEV_POWERS: [bool; N_POWERS] = powers_of(&[
+    Row::RoadLoad, Row::Grade, Row::Inertia, Row::Tractive, Row::FrictionBrakeLoss, Row::DrivelineOut, Row::DrivelineLoss,
+    Row::DrivelineIn, Row::MotorMech, Row::MotorLoss, Row::MotorElectric, Row::AccessoryLoad, Row::BatteryTerminal,
+    Row::BatteryLoss, Row::BatteryInternal,
+]);
+const CONVENTIONAL_POWERS: [bool; N_POWERS] = powers_of(&[
+    Row::RoadLoad, Row::Grade, Row::Inertia, Row::Tractive, Row::FrictionBrakeLoss, Row::DrivelineOut, Row::DrivelineLoss,
+    Row::DrivelineIn, Row::TransmissionOut, Row::TransmissionLoss, Row::TransmissionIn, Row::AccessoryLoad,
+    Row::EngineIdleLoss, Row::EngineDecelLoss, Row::EngineOut, Row::EngineLoss, Row::Fuel,
+]);
+/// A PHEV fills nearly every row (both motor positions together).
+const PHEV_POWERS: [bool; N_POWERS] = [true; N_POWERS];
+/// The masks above, by the index `Run::drive` is instantiated with (a
+/// constant there, so the compiler leaves the masked-out rows' code out).
+const POWERS: [[bool; N_POWERS]; 3] = [BEV_POWERS, CONVENTIONAL_POWERS, PHEV_POWERS];
+
 
 struct Run {
     /// The ledger's energies, J, per case (propel, brake, idle) and power
@@ -212,9 +249,9 @@ fn run(v: &Vehicle, route: &Route, soc_i: f64, record: bool, engine: Option<&Eng
     };
     // One loop per powertrain, each with its step inlined.
     match v.kind {
-        PowertrainKind::Bev => r.drive(v, route, record, engine, powertrain::bev::step),
-        PowertrainKind::Conventional => r.drive(v, route, record, engine, powertrain::conventional::step),
-        PowertrainKind::Phev => r.drive(v, route, record, engine, powertrain::phev::step),
+        PowertrainKind::Bev => r.drive::<0>(v, route, record, engine, powertrain::bev::step),
+        PowertrainKind::Conventional => r.drive::<1>(v, route, record, engine, powertrain::conventional::step),
+        PowertrainKind::Phev => r.drive::<2>(v, route, record, engine, powertrain::phev::step),
     }
     r
 }
@@ -327,9 +364,10 @@ fn final_soc(v: &Vehicle, demands: &[Demand], soc_i: f64) -> f64 {
 
 impl Run {
     /// Steps the whole route with one powertrain's `step` (inlined: one
-    /// loop per powertrain), with a logged engine speed if given.
+    /// loop per powertrain), with a logged engine speed if given; the
+    /// ledger adds the powers of `POWERS[P]`.
     #[inline(always)]
-    fn drive(&mut self, v: &Vehicle, route: &Route, record: bool, engine: Option<&EngineSpeedLog>, step: impl Fn(&Vehicle, &mut State, &Demand, &mut Warnings) -> Flows) {
+    fn drive<const P: usize>(&mut self, v: &Vehicle, route: &Route, record: bool, engine: Option<&EngineSpeedLog>, step: impl Fn(&Vehicle, &mut State, &Demand, &mut Warnings) -> Flows) {
         for_each_demand(v, route, |d, kin| {
             let logged;
             let d = match engine {
@@ -340,7 +378,7 @@ impl Run {
                 None => d,
             };
             let f = step(v, &mut self.state, d, &mut self.warnings);
-            self.account(v, d, &f, kin, record);
+            self.account::<P>(v, d, &f, kin, record);
         });
     }
 
@@ -359,7 +397,7 @@ impl Run {
     /// Adds a step's flows `f` to the ledger, the accounting and the trace.
     /// `kin` = [start speed, end speed, acceleration, grade %] of the step.
     #[inline(always)]
-    fn account(&mut self, v: &Vehicle, d: &Demand, f: &Flows, kin: [f64; 4], record: bool) {
+    fn account<const P: usize>(&mut self, v: &Vehicle, d: &Demand, f: &Flows, kin: [f64; 4], record: bool) {
         let [va, vb, accel, grade] = kin;
         self.steps += 1;
         let dt = d.dt_s;
@@ -367,7 +405,9 @@ impl Run {
         let p = f.powers();
         let e = &mut self.energy_j[c as usize];
         for k in 0..N_POWERS {
-            e[k] += p[k] * dt;
+            if POWERS[P][k] {
+                e[k] += p[k] * dt;
+            }
         }
         // After the fuel power's energy, as the ledger's Fuel row had it.
         e[FUEL] += f.start_j;
@@ -683,5 +723,21 @@ fn finish(v: &Vehicle, route: &Route, r: Run, charge_balanced: Option<bool>) -> 
         closure: l.closures(&checks),
         warnings: r.warnings.list,
         trace: r.trace,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ledger adds the powers of the rows a powertrain's balance reports.
+    #[test]
+    fn the_powers_added_are_the_rows_reported() {
+        for (kind, mask) in [(PowertrainKind::Bev, BEV_POWERS), (PowertrainKind::Conventional, CONVENTIONAL_POWERS)] {
+            let reported = balance::rows(kind, None);
+            for (k, row) in POWER_ROWS.iter().enumerate() {
+                assert_eq!(mask[k], reported.contains(row), "{kind:?} {row:?}");
+            }
+        }
     }
 }
