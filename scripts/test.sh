@@ -45,9 +45,11 @@ bash scripts/build.sh
 node --test --test-concurrency=1 tests/e2e/ 2>&1 | tee "$log.e2e"
 echo "== smoke run of every benchmark (not timed tests: bench/run.sh measures)"
 cargo bench --bench model -- --test 2>&1 | tail -3
+cargo build --release --bin ecoroute
+python3 bench/cli.py --bin target/release/ecoroute --out target/bench-smoke-cli.json --repeats 1 > /dev/null
 node bench/browser/bench.mjs --out target/bench-smoke-browser.json --quick --repeats 1 > /dev/null
 bash bench/fastsim/run.sh --out target/bench-smoke-fastsim.json --quick > /dev/null
-python3 bench/report.py --criterion target/criterion --browser target/bench-smoke-browser.json --fastsim target/bench-smoke-fastsim.json --out target/bench-smoke-performance.md --quick
+python3 bench/report.py --criterion target/criterion --browser target/bench-smoke-browser.json --fastsim target/bench-smoke-fastsim.json --cli target/bench-smoke-cli.json --out target/bench-smoke-performance.md --quick
 
 echo "== fuzz corpora replayed once (deterministic), then 30 s of exploring per target"
 bash scripts/fuzz.sh --replay 2>&1 | grep '^fuzz:'
