@@ -284,8 +284,9 @@ def explain(label):
     if "FASTSim" in label:
         return "Follows the charge-balanced time above (the ecoroute side of this ratio is the whole balance divided by the UDDS's steps)."
     if "re-simulate" in label:
-        return ("From the change event to the rebuilt ranking, all synchronous: the 10 evaluations (the boundary table's `evaluate 10 drawn routes (page request)`, measured alone) are the smaller part of it; the rest is the page redrawing the ranking, the loss breakdown and five charts of 10 lines each, which a CPU profile of the page puts first (lineChart's path building, the browser's DOM and SVG work). "
-                "Under this run's load (above) the figure is stretched with everything else: the last unloaded run measured 43.9 ms.")
+        return ("From the change event to the rebuilt ranking, all synchronous. A CPU profile of the page (Chromium's sampling profiler over 5 vehicle changes of the 10 drawn routes of about 2000 nodes, 2026-12-23, idle time left out): the wasm module 4.6 % of the busy time and its JS glue 2 %; "
+                "the page's drawing the rest: `getBoundingClientRect` 17 % (chart.js `fitted` measures an empty figure before each of the 5-6 charts, and each measurement forces a layout of the charts already drawn), the browser's own style, layout and paint 34 %, `lineChart` 11 %, results.js 6 %, dom.js 5 %. "
+                "Measuring the charts' width once per redraw instead of once per chart is the next step; the model's share is already small. Under this run's load (above) the figure is stretched with everything else: the last unloaded run measured 43.9 ms.")
     if "first ranking" in label:
         return "The load of this run (above): the last unloaded run measured 441 ms."
     if "ns per node" in label:
