@@ -114,3 +114,59 @@ fn no_path_is_a_clear_error() {
     assert!(err.contains("no path from vertex 1 to vertex 0"), "{err}");
     std::fs::remove_file(&dir).unwrap();
 }
+
+#[test]
+fn pairs_give_one_json_object_a_line_and_name_bad_lines() {
+    let dir = std::env::temp_dir().join(format!("ecoroute-pairs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("pairs.csv");
+    // Vertices 0 and 250 of denver.json, then a point 8 km west of the network.
+    std::fs::write(&file, "from_lon,from_lat,to_lon,to_lat\n-104.9848634,39.7400593,-104.9860,39.7560\n-104.9848634,39.7400593,-105.1,39.75\n").unwrap();
+    let f = file.to_string_lossy().to_string();
+    let (code, out, err) = ecoroute(&["route", "--network", NET, "--pairs", &f, "--vehicle", "camaro-bev"]);
+    assert_eq!(code, 1, "one pair is off the network: {err}");
+    assert!(err.contains("1 of 2 pairs could not be routed"), "{err}");
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert_eq!(lines[0]["line"], 2);
+    let labels: Vec<&str> = lines[0]["routes"].as_array().unwrap().iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["fastest", "least_energy", "weighted"]);
+    for r in lines[0]["routes"].as_array().unwrap() {
+        let (sim, est) = (r["energy_kj"].as_f64().unwrap(), r["search_energy_kj"].as_f64().unwrap());
+        assert!((sim - est).abs() <= 0.03 * sim.abs(), "{r}");
+        assert!(r["edges"].as_array().unwrap().len() >= 1 && r["coordinates"].as_array().unwrap().len() >= 2);
+    }
+    assert!(lines[0]["query_ms"].as_f64().unwrap() > 0.0);
+    assert_eq!(lines[0]["from"]["vertex"], 0);
+    assert_eq!(lines[1]["line"], 3);
+    assert!(lines[1]["error"].as_str().unwrap().contains("m from the nearest road of downtown-denver (more than 500 m): outside the network"), "{}", lines[1]);
+    std::fs::write(&file, "-104.98,39.74,-104.99,north\n").unwrap();
+    let (code, out, err) = ecoroute(&["route", "--network", NET, "--pairs", &f, "--vehicle", "camaro-bev"]);
+    assert_eq!((code, out.as_str()), (1, ""), "{err}");
+    assert!(err.contains("pairs.csv: line 1: to_lat: expected a number, got `north`"), "{err}");
+    let (code, _, err) = ecoroute(&["route", "--network", NET, "--pairs", &f, "--from", "0", "--vehicle", "camaro-bev"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("drop --from, --to and --export"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn exported_routes_simulate_to_the_routes_energy() {
+    let dir = std::env::temp_dir().join(format!("ecoroute-export-{}", std::process::id()));
+    let d = dir.to_string_lossy().to_string();
+    let (code, out, err) = ecoroute(&["route", "--network", NET, "--from", "10", "--to", "400", "--vehicle", "camaro-conv", "--pareto", "--json", "--export", &d]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let mut files = vec![("fastest.csv".to_string(), v["fastest"].clone()), ("least-energy.csv".into(), v["least"].clone()), ("weighted.csv".into(), v["weighted"].clone())];
+    files.extend(v["pareto"].as_array().unwrap().iter().enumerate().map(|(i, p)| (format!("pareto-{}.csv", i + 1), p.clone())));
+    for (name, r) in files {
+        let path = dir.join(&name).to_string_lossy().to_string();
+        let (code, out, err) = ecoroute(&["simulate", "--vehicle", "camaro-conv", "--route", &path, "--json"]);
+        assert_eq!(code, 0, "{name}: {err}");
+        let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let (got, want) = (s["energy_kj"].as_f64().unwrap(), r["simulation"]["energy_kj"].as_f64().unwrap());
+        // The CSV keeps each node to its written digits: the same route to 0.1 %.
+        assert!((got - want).abs() <= 1e-3 * want.abs(), "{name}: simulate {got} kJ, route {want} kJ");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -273,6 +273,61 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
     Ok(net)
 }
 
+/// The compact file of a network (what [`parse`] reads): the page turns an
+/// uploaded Compass dataset into one, so that it is drawn and routed like
+/// the bundled network. Geometry is written as micro-degree steps.
+pub fn write(net: &Network) -> String {
+    let vertices: Vec<serde_json::Value> = net.vertices.iter().map(|v| serde_json::json!([v.lon_deg, v.lat_deg, u8::from(v.stop)])).collect();
+    let micro = |x: f64| (x * 1e6).round() as i64;
+    let edges: Vec<serde_json::Value> = net
+        .edges
+        .iter()
+        .map(|e| {
+            let v = &net.vertices[e.from];
+            let (mut x, mut y) = (micro(v.lon_deg), micro(v.lat_deg));
+            let mut steps = Vec::with_capacity(2 * e.geometry.len());
+            for p in &e.geometry {
+                let (px, py) = (micro(p[0]), micro(p[1]));
+                steps.extend([px - x, py - y]);
+                (x, y) = (px, py);
+            }
+            serde_json::json!([e.from, e.to, e.length_m, e.speed_mps / MPS_PER_KPH, e.grade_pct / 100.0, e.class, e.heading_start_deg, e.heading_end_deg, steps])
+        })
+        .collect();
+    serde_json::json!({
+        "format": FORMAT,
+        "name": net.name,
+        "attribution": net.attribution,
+        "classes": net.classes,
+        "vertex_columns": ["lon", "lat", "stop"],
+        "edge_columns": ["from", "to", "length_m", "speed_kph", "grade", "class", "heading_start_deg", "heading_end_deg", "geometry"],
+        "vertices": vertices,
+        "edges": edges,
+    })
+    .to_string()
+}
+
+/// The files of a dataset Compass' `.gz` or plain, with or without a folder.
+const COMPASS_NAMES: [&str; 6] = ["vertices-compass.csv", "edges-compass.csv", "edges-grade-enumerated.txt", "edges-posted-speed-enumerated.txt", "edges-road-class-enumerated.txt", "edges-headings-enumerated.csv"];
+
+/// Reads a Compass dataset from a set of uploaded files `(name, text)` (the
+/// page's folder or files, already decompressed): each file is known by its
+/// name without folder and `.gz`; other files are ignored. The network is
+/// called `name`.
+pub fn parse_compass_named(name: &str, files: &[(&str, &str)]) -> Result<Network> {
+    let find = |want: &str| files.iter().find(|(n, _)| n.rsplit(['/', '\\']).next().unwrap_or(n).trim_end_matches(".gz") == want).copied();
+    let mut got = COMPASS_NAMES.map(find);
+    let missing: Vec<&str> = COMPASS_NAMES[..4].iter().zip(&got).filter(|(_, f)| f.is_none()).map(|(n, _)| *n).collect();
+    if !missing.is_empty() {
+        return Err(Error::input("RouteE Compass dataset", format!("{} missing (choose the dataset's folder, or all of its files)", missing.iter().map(|n| format!("{n}(.gz)")).collect::<Vec<_>>().join(", "))));
+    }
+    let mut req = |k: usize| got[k].take().unwrap_or(("", ""));
+    let f = CompassFiles { vertices: req(0), edges: req(1), grade: req(2), speed: req(3), road_class: got[4], headings: got[5] };
+    let mut net = parse_compass(&f)?;
+    net.name = name.to_string();
+    Ok(net)
+}
+
 /// Compass bearing from a to b, degrees (equirectangular).
 fn bearing_deg(a: &Vertex, b: &Vertex) -> f64 {
     let k = (0.5 * (a.lat_deg + b.lat_deg)).to_radians().cos();
@@ -326,6 +381,27 @@ mod tests {
         assert_eq!(n.classes, vec!["primary", "secondary"]);
         assert!((n.edges[0].heading_start_deg - 90.0).abs() < 1e-9 && (n.edges[1].heading_start_deg - 270.0).abs() < 1e-9);
         assert!((n.edges[1].grade_pct + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn written_compact_files_read_back() {
+        let n = parse("t.json", GOOD).unwrap();
+        let back = parse("w.json", &write(&n)).unwrap();
+        assert_eq!((back.vertices.clone(), back.classes.clone(), back.name.clone()), (n.vertices.clone(), n.classes.clone(), n.name.clone()));
+        for (a, b) in n.edges.iter().zip(&back.edges) {
+            assert_eq!((a.from, a.to, a.class, &a.geometry), (b.from, b.to, b.class, &b.geometry));
+            assert!((a.speed_mps - b.speed_mps).abs() < 1e-12 && (a.grade_pct - b.grade_pct).abs() < 1e-12 && a.length_m == b.length_m);
+        }
+    }
+
+    #[test]
+    fn an_uploaded_dataset_is_known_by_its_file_names() {
+        let files = [("denver/vertices-compass.csv.gz", V), ("denver/edges-compass.csv.gz", E), ("edges-grade-enumerated.txt", "0.01\n-0.01\n"), ("edges-posted-speed-enumerated.txt.gz", "48.3\n40.2\n"), ("osm_default_speed.toml", "x")];
+        let n = parse_compass_named("denver", &files).unwrap();
+        assert_eq!((n.name.as_str(), n.edges.len()), ("denver", 2));
+        assert_eq!(parse_compass_named("d", &files[1..3]).unwrap_err().to_string(), "RouteE Compass dataset: vertices-compass.csv(.gz), edges-posted-speed-enumerated.txt(.gz) missing (choose the dataset's folder, or all of its files)");
+        let broken = [files[0], files[1], ("edges-grade-enumerated.txt.gz", "0.01\nsteep\n"), files[3]];
+        assert_eq!(parse_compass_named("d", &broken).unwrap_err().to_string(), "edges-grade-enumerated.txt.gz: line 2: grade: expected a number, got `steep`");
     }
 
     #[test]

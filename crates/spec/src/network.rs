@@ -118,6 +118,33 @@ impl Network {
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
+
+    /// The distance from a point to the nearest road (any edge's drawing:
+    /// its vertices and geometry joined by straight lines), m, in the same
+    /// local projection as [`Network::nearest_vertex`].
+    pub fn nearest_road_m(&self, lon_deg: f64, lat_deg: f64) -> Option<f64> {
+        let k = lat_deg.to_radians().cos();
+        // Metres east and north of the point.
+        let xy = |p: [f64; 2]| [EARTH_RADIUS_M * (p[0] - lon_deg).to_radians() * k, EARTH_RADIUS_M * (p[1] - lat_deg).to_radians()];
+        let to_segment = |a: [f64; 2], b: [f64; 2]| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = dx * dx + dy * dy;
+            let t = if len2 > 0.0 { (-(a[0] * dx + a[1] * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            (a[0] + t * dx).hypot(a[1] + t * dy)
+        };
+        let mut best: Option<f64> = None;
+        for e in &self.edges {
+            let (a, b) = (&self.vertices[e.from], &self.vertices[e.to]);
+            let mut prev = xy([a.lon_deg, a.lat_deg]);
+            for p in e.geometry.iter().copied().chain(std::iter::once([b.lon_deg, b.lat_deg])) {
+                let q = xy(p);
+                let d = to_segment(prev, q);
+                best = Some(best.map_or(d, |x: f64| x.min(d)));
+                prev = q;
+            }
+        }
+        best
+    }
 }
 
 /// Mean Earth radius, m (IUGG).
@@ -139,6 +166,9 @@ mod tests {
         assert!(n.validate("f").is_ok());
         assert_eq!(n.nearest_vertex(0.0009, 0.0).map(|p| p.0), Some(1));
         assert!(n.is_major(0));
+        // 0.0005° north of the middle of the road: 55.6 m (R · 0.0005 · π/180).
+        let d = n.nearest_road_m(0.0005, 0.0005).unwrap();
+        assert!((d - 55.597).abs() < 0.01, "{d}");
         n.edges[1].to = 7;
         assert_eq!(n.validate("f").unwrap_err().to_string(), "f: field `edge 1: from/to`: vertex 1 -> 7 but the network has 2 vertices");
         n.edges[1].to = 0;

@@ -211,6 +211,64 @@ pub fn network_outline(network: &str) -> Result<String, JsError> {
     to_json(&serde_json::json!({ "name": net.name, "attribution": net.attribution, "vertices": vertices, "edges": edges }))
 }
 
+/// An uploaded RouteE Compass dataset (`files`: a JSON array of
+/// `{name, text}`, the files decompressed by the page) as the text of a
+/// compact network file (`ecoroute_io::network::write`), which
+/// `network_outline` and `route_plan` then take like the bundled one.
+#[wasm_bindgen]
+pub fn compass_network(name: &str, files: &str) -> Result<String, JsError> {
+    #[derive(serde::Deserialize)]
+    struct File {
+        name: String,
+        text: String,
+    }
+    let files: Vec<File> = from_json("uploaded files", files)?;
+    let pairs: Vec<(&str, &str)> = files.iter().map(|f| (f.name.as_str(), f.text.as_str())).collect();
+    let net = ecoroute_io::network::parse_compass_named(name, &pairs).map_err(err)?;
+    Ok(ecoroute_io::network::write(&net))
+}
+
+/// A place named in the page's list.
+#[derive(serde::Deserialize)]
+struct Place {
+    name: String,
+    lon: f64,
+    lat: f64,
+}
+
+/// The request of `snap_point`: the text typed for an end (a place's name
+/// or `LON, LAT`), the named places, and which end it is (for messages).
+#[derive(serde::Deserialize)]
+struct SnapRequest {
+    text: String,
+    #[serde(default)]
+    places: Vec<Place>,
+    end: String,
+}
+
+/// An end of a route typed as text: a named place of the list (by its
+/// name, any case) or `LON, LAT`, snapped to the network's nearest vertex
+/// (`ecoroute_routing::points`, refused when the nearest road is beyond the
+/// limit). Answers `{vertex, lon, lat, vertex_m, road_m, place}`.
+#[wasm_bindgen]
+pub fn snap_point(network: &str, request: &str) -> Result<String, JsError> {
+    use ecoroute_routing::points::{parse_lon_lat, snap, MAX_SNAP_M};
+    let r: SnapRequest = from_json("snap_point", request)?;
+    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
+    let text = r.text.trim();
+    let fail = |m: String| JsError::new(&format!("{}: {m}", r.end));
+    let place = r.places.iter().find(|p| p.name.eq_ignore_ascii_case(text));
+    let (lon, lat) = match (place, parse_lon_lat(text)) {
+        (Some(p), _) => (p.lon, p.lat),
+        (None, Some(Ok(p))) => p,
+        (None, Some(Err(m))) => return Err(fail(m)),
+        (None, None) => return Err(fail(format!("expected a place of the list or LON, LAT in degrees (e.g. -104.99, 39.75), got `{text}`"))),
+    };
+    let s = snap(&net, lon, lat, MAX_SNAP_M).map_err(fail)?;
+    let v = &net.vertices[s.vertex];
+    to_json(&serde_json::json!({ "vertex": s.vertex, "lon": v.lon_deg, "lat": v.lat_deg, "vertex_m": s.vertex_m, "road_m": s.road_m, "place": place.map(|p| p.name.clone()) }))
+}
+
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests
 /// check that a panic becomes a readable message (`last_panic`) and that a
 /// fresh module instance works afterwards, as the page's restart does.

@@ -202,6 +202,10 @@ pub(crate) struct RouteArgs {
     pub(crate) pareto: bool,
     pub(crate) max_labels: Option<f64>,
     pub(crate) json: bool,
+    /// A CSV of point pairs to route in one run.
+    pub(crate) pairs: Option<String>,
+    /// A folder to write each found route into as a route CSV.
+    pub(crate) export: Option<String>,
 }
 
 impl Parse for RouteArgs {
@@ -217,6 +221,8 @@ impl Parse for RouteArgs {
             "pareto" => self.pareto = true,
             "max-labels" => self.max_labels = Some(number("--max-labels", p.value()?)?),
             "json" => self.json = true,
+            "pairs" => self.pairs = Some(text(p.value()?)),
+            "export" => self.export = Some(text(p.value()?)),
             _ => return self.vehicle.flag(name, p),
         }
         Ok(true)

@@ -38,6 +38,8 @@ macro_rules! route_synopsis {
             "  ecoroute route --network FILE|--compass DIR --from LON,LAT|VERTEX --to LON,LAT|VERTEX\n",
             "                 --vehicle ID|FILE [--weight W] [--objective energy|ghg|peu] [--pareto]\n",
             "                 [--max-labels N] [--model thesis|default] [--set KEY=VALUE]... [--json]\n",
+            "                 [--export DIR]\n",
+            "  ecoroute route --network FILE|--compass DIR --pairs FILE --vehicle ID|FILE [--weight W] ...\n",
         )
     };
 }
@@ -50,7 +52,8 @@ macro_rules! route_note {
             "  each simulated whole with its energy balance beside the search's own\n",
             "  estimate (docs/routing.md). --network takes the project's network JSON\n",
             "  (routes/networks/denver.json), --compass a RouteE Compass dataset folder. A\n",
-            "  point LON,LAT snaps to the nearest vertex within 500 m. Map data:\n",
+            "  point LON,LAT snaps to the nearest vertex; it is refused when the nearest\n",
+            "  road is more than 500 m away. Map data:\n",
             "  (c) OpenStreetMap contributors.\n",
         )
     };
@@ -344,6 +347,8 @@ pub(crate) const ROUTE: Command = Command {
         Flag { name: "objective", value: "energy|ghg|peu", help: "what energy is: the energy (default), well-to-wheel GHG or petroleum use" },
         Flag { name: "pareto", value: "", help: "also every route no other beats in both time and energy" },
         Flag { name: "max-labels", value: "N", help: "the Pareto search's cap on labels (default 2000000)" },
+        Flag { name: "export", value: "DIR", help: "write each found route into DIR as a route CSV that `simulate` reads\n(fastest.csv, least-energy.csv, weighted.csv, pareto-N.csv)" },
+        Flag { name: "pairs", value: "FILE", help: "route every line of a CSV from_lon,from_lat,to_lon,to_lat instead of --from/--to:\none JSON object a line (label, time_s, distance_m, energy_kj, search_energy_kj,\nedges, coordinates of each route; query_ms)" },
         MODEL,
         SET,
         JSON,

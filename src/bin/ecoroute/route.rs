@@ -3,11 +3,10 @@
 use super::*;
 use ecoroute::io::network::{self as netio, CompassFiles};
 use ecoroute::routing::cost::Costs;
-use ecoroute::routing::plan::{plan, Found, Request, MAX_LABELS};
+use ecoroute::routing::cost::route_of;
+use ecoroute::routing::plan::{plan, Found, Plan, Request, MAX_LABELS};
+use ecoroute::routing::points::{parse_lon_lat, snap, MAX_SNAP_M};
 use ecoroute_spec::network::Network;
-
-/// How far a point may be from the nearest vertex, m.
-const MAX_SNAP_M: f64 = 500.0;
 
 fn gunzip(path: &str) -> Result<String, Failure> {
     use std::io::Read;
@@ -53,24 +52,25 @@ fn load_network(a: &RouteArgs) -> Result<Network, Failure> {
 /// distance from the point, m; 0 for an id).
 fn endpoint(net: &Network, flag: &str, value: Option<&String>) -> Result<(usize, f64), Failure> {
     let s = value.ok_or_else(|| Failure::Usage(format!("--{flag} LON,LAT|VERTEX is required")))?;
-    if let Some((lon, lat)) = s.split_once(',') {
-        let (Ok(lon), Ok(lat)) = (lon.trim().parse::<f64>(), lat.trim().parse::<f64>()) else {
-            return Err(Failure::Usage(format!("--{flag}: expected LON,LAT in degrees or a vertex id, got `{s}`")));
+    if s.contains(',') {
+        let (lon, lat) = match parse_lon_lat(s) {
+            Some(Ok(p)) => p,
+            Some(Err(m)) => return Err(Failure::Usage(format!("--{flag}: {m}"))),
+            None => return Err(Failure::Usage(format!("--{flag}: expected LON,LAT in degrees or a vertex id, got `{s}`"))),
         };
-        if !(lon.is_finite() && lat.is_finite() && lon.abs() <= 180.0 && lat.abs() <= 90.0) {
-            return Err(Failure::Usage(format!("--{flag}: longitude must be within ±180 and latitude within ±90 degrees, got `{s}`")));
-        }
-        let (v, d) = net.nearest_vertex(lon, lat).ok_or_else(|| Error::input(&net.name, "the network has no vertices"))?;
-        if d > MAX_SNAP_M {
-            return Err(Error::field("route", flag, format!("the point {lon},{lat} is {d:.0} m from the nearest vertex of {} (more than {MAX_SNAP_M:.0} m): outside the network", net.name)).into());
-        }
-        return Ok((v, d));
+        return snap_point(net, flag, lon, lat).map_err(Failure::from);
     }
     let v: usize = s.trim().parse().map_err(|_| Failure::Usage(format!("--{flag}: expected LON,LAT in degrees or a vertex id, got `{s}`")))?;
     if v >= net.vertices.len() {
         return Err(Error::field("route", flag, format!("vertex {v} is not in {} (vertices 0 to {})", net.name, net.vertices.len().saturating_sub(1))).into());
     }
     Ok((v, 0.0))
+}
+
+/// A point snapped to its nearest vertex: (vertex, distance to it, m).
+fn snap_point(net: &Network, field: &str, lon: f64, lat: f64) -> Result<(usize, f64), Error> {
+    let s = snap(net, lon, lat, MAX_SNAP_M).map_err(|m| Error::field("route", field, m))?;
+    Ok((s.vertex, s.vertex_m))
 }
 
 /// The drawing of a found route: each edge's geometry between its vertices.
@@ -105,22 +105,57 @@ fn print_found(v: &Vehicle, title: &str, f: &Found) {
     print_human(v, &f.result);
 }
 
+/// The Pareto search's cap from `--max-labels`.
+fn max_labels(a: &RouteArgs) -> Result<usize, Failure> {
+    match a.max_labels {
+        None => Ok(MAX_LABELS),
+        Some(n) if n >= 1.0 && n.fract() == 0.0 => Ok(n as usize),
+        Some(n) => Err(Failure::Usage(format!("--max-labels: expected a whole number from 1, got {n}"))),
+    }
+}
+
+/// The routes of a plan in order, with their labels (`fastest`, `least_energy`
+/// (or `_ghg`, `_peu`), `weighted`, `pareto`) and file stems for `--export`.
+fn labelled<'p>(p: &'p Plan, objective: &str) -> Vec<(String, String, &'p Found)> {
+    let mut out = vec![("fastest".to_string(), "fastest".to_string(), &p.fastest), (format!("least_{objective}"), format!("least-{objective}"), &p.least), ("weighted".into(), "weighted".into(), &p.weighted)];
+    out.extend(p.pareto.iter().enumerate().map(|(i, f)| ("pareto".to_string(), format!("pareto-{}", i + 1), f)));
+    out
+}
+
+/// `--export DIR`: each route as a route CSV that `simulate` reads.
+fn export(net: &Network, p: &Plan, objective: &str, dir: &str) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::input(dir, format!("cannot create the folder: {e}")))?;
+    for (_, stem, f) in labelled(p, objective) {
+        let path = format!("{}/{stem}.csv", dir.trim_end_matches('/'));
+        let route = route_of(net, &f.edges, &stem)?;
+        std::fs::write(&path, route_csv::write(&route)).map_err(|e| Error::input(&path, format!("cannot write: {e}")))?;
+    }
+    Ok(())
+}
+
 pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
     let net = load_network(a)?;
-    let (from, from_m) = endpoint(&net, "from", a.from.as_ref())?;
-    let (to, to_m) = endpoint(&net, "to", a.to.as_ref())?;
     let v = vehicle(&a.vehicle)?;
     let weight = a.weight.unwrap_or(0.5);
-    let max_labels = match a.max_labels {
-        None => MAX_LABELS,
-        Some(n) if n >= 1.0 && n.fract() == 0.0 => n as usize,
-        Some(n) => return Err(Failure::Usage(format!("--max-labels: expected a whole number from 1, got {n}"))),
-    };
+    let max_labels = max_labels(a)?;
+    if let Some(file) = &a.pairs {
+        if a.from.is_some() || a.to.is_some() || a.export.is_some() {
+            return Err(Failure::Usage("--pairs FILE takes the points from the file: drop --from, --to and --export".into()));
+        }
+        let pairs = read_pairs(file, &read(file)?)?;
+        let costs = Costs::new(&net, &v)?;
+        return run_pairs(&net, &v, &costs, &pairs, &Request { origin: 0, destination: 0, weight, objective: a.objective, pareto: a.pareto, max_labels });
+    }
+    let (from, from_m) = endpoint(&net, "from", a.from.as_ref())?;
+    let (to, to_m) = endpoint(&net, "to", a.to.as_ref())?;
     let costs = Costs::new(&net, &v)?;
     let req = Request { origin: from, destination: to, weight, objective: a.objective, pareto: a.pareto, max_labels };
     let p = plan(&net, &costs, &v, &req)?;
     let objective = serde_json::to_value(a.objective).expect("serializable");
     let objective = objective.as_str().unwrap_or("");
+    if let Some(dir) = &a.export {
+        export(&net, &p, objective, dir)?;
+    }
     if a.json {
         let point = |x: usize, d: f64| serde_json::json!({ "vertex": x, "lon": net.vertices[x].lon_deg, "lat": net.vertices[x].lat_deg, "snapped_m": d });
         let doc = serde_json::json!({
@@ -152,6 +187,81 @@ pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
             let s = &f.result.summary;
             say!("  {}. time {:.0} s, distance {:.3} km, energy {:.0} kJ (simulated), estimate {:.0} kJ, Δ {:+.2} %", i + 1, s.time_s, s.distance_m / 1000.0, s.energy_kj, f.estimate[1], f.energy_delta_pct());
         }
+    }
+    Ok(())
+}
+
+/// One line of a `--pairs` file: its line and the two points.
+struct Pair {
+    line: usize,
+    from: (f64, f64),
+    to: (f64, f64),
+}
+
+const PAIRS_HEADER: [&str; 4] = ["from_lon", "from_lat", "to_lon", "to_lat"];
+
+/// A CSV of `from_lon,from_lat,to_lon,to_lat` (the header is optional).
+fn read_pairs(file: &str, text: &str) -> Result<Vec<Pair>, Failure> {
+    let mut out = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        let line = i + 1;
+        let cells: Vec<&str> = l.trim_start_matches('\u{feff}').split(',').map(str::trim).collect();
+        if l.trim().is_empty() || (out.is_empty() && cells == PAIRS_HEADER) {
+            continue;
+        }
+        if cells.len() != 4 {
+            return Err(Error::line(file, line, format!("expected 4 cells {}, got {}", PAIRS_HEADER.join(","), cells.len())).into());
+        }
+        let mut x = [0.0; 4];
+        for (k, c) in cells.iter().enumerate() {
+            x[k] = c.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| Error::line(file, line, format!("{}: expected a number, got `{c}`", PAIRS_HEADER[k])))?;
+        }
+        for (k, lim) in [(0, 180.0), (1, 90.0), (2, 180.0), (3, 90.0)] {
+            if x[k].abs() > lim {
+                return Err(Error::line(file, line, format!("{}: expected degrees within ±{lim}, got {}", PAIRS_HEADER[k], x[k])).into());
+            }
+        }
+        out.push(Pair { line, from: (x[0], x[1]), to: (x[2], x[3]) });
+    }
+    if out.is_empty() {
+        return Err(Error::input(file, format!("no pairs: expected lines of {}", PAIRS_HEADER.join(","))).into());
+    }
+    Ok(out)
+}
+
+/// One JSON object a line for each pair: its points, routes and the query's
+/// time (the search and the simulations; the pieces' costs are computed
+/// once for the run). A pair that cannot be routed is a line with its
+/// `error`, and the run goes on; the command then fails saying how many.
+fn run_pairs(net: &Network, v: &Vehicle, costs: &Costs, pairs: &[Pair], base: &Request) -> Result<(), Failure> {
+    let objective = serde_json::to_value(base.objective).expect("serializable");
+    let objective = objective.as_str().unwrap_or("");
+    let mut failed = 0;
+    for pair in pairs {
+        let t0 = std::time::Instant::now();
+        let one = || -> Result<serde_json::Value, Error> {
+            let (from, from_m) = snap_point(net, "from", pair.from.0, pair.from.1)?;
+            let (to, to_m) = snap_point(net, "to", pair.to.0, pair.to.1)?;
+            let p = plan(net, costs, v, &Request { origin: from, destination: to, ..base.clone() })?;
+            let query_ms = t0.elapsed().as_secs_f64() * 1e3;
+            let routes: Vec<serde_json::Value> = labelled(&p, objective)
+                .into_iter()
+                .map(|(label, _, f)| {
+                    let s = &f.result.summary;
+                    serde_json::json!({ "label": label, "time_s": s.time_s, "distance_m": s.distance_m, "energy_kj": s.energy_kj, "search_energy_kj": f.estimate[1], "edges": f.edges, "coordinates": coordinates(net, f) })
+                })
+                .collect();
+            let point = |x: usize, d: f64| serde_json::json!({ "vertex": x, "lon": net.vertices[x].lon_deg, "lat": net.vertices[x].lat_deg, "snapped_m": d });
+            Ok(serde_json::json!({ "line": pair.line, "from": point(from, from_m), "to": point(to, to_m), "routes": routes, "query_ms": query_ms }))
+        };
+        let doc = one().unwrap_or_else(|e| {
+            failed += 1;
+            serde_json::json!({ "line": pair.line, "error": e.to_string() })
+        });
+        write_stdout(&[&doc.to_string(), "\n"])?;
+    }
+    if failed > 0 {
+        return Err(Error::input("route --pairs", format!("{failed} of {} pairs could not be routed (their lines say why)", pairs.len())).into());
     }
     Ok(())
 }
