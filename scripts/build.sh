@@ -40,7 +40,7 @@ for f in $(grep -o '"file": "[^"]*"' web/routes/index.json | cut -d'"' -f4); do
 done
 # The road network of the routes panel's map (docs/routing.md, "In the page").
 mkdir -p dist/routes/networks
-cp routes/networks/denver.json dist/routes/networks/
+cp routes/networks/denver.json routes/networks/denver-places.json dist/routes/networks/
 # The vehicle presets the page offers (web/presets/index.json) are data, not
 # code: fetched like the routes, from presets/, the one copy (the CLI compiles
 # the same files in); bundled into one file so the page needs one request.

@@ -164,6 +164,33 @@ function breakdownSlide(c, res) {
     eventBars(breakdownBars(res.results, c.routes.map((r) => r.name))));
 }
 
+/** The map's fastest and eco (least-objective) routes of the comparison (the last pair found), as indices; null if there are none. */
+function mapPair(routes) {
+  const at = (kind) => routes.map((r, i) => (r.kind === 'map' && (r.plan || []).includes(kind) ? i : -1)).filter((i) => i >= 0).pop();
+  const fast = at('fastest'), eco = at('least');
+  return fast === undefined || eco === undefined ? null : { fast, eco };
+}
+
+/** The eco route against the fast route on the map: what it saves for this car and for the others, at what time cost. */
+function mapSlide(rows, pair) {
+  const [own] = rows;
+  const line = ({ res }) => {
+    const f = res.results[pair.fast].summary, e = res.results[pair.eco].summary;
+    return { saved: f.energy_kj > 0 ? 100 * (f.energy_kj - e.energy_kj) / f.energy_kj : NaN, longer: 100 * (e.time_s - f.time_s) / f.time_s };
+  };
+  const routes = own.c.routes;
+  const same = pair.fast === pair.eco;
+  const ownLine = line(own);
+  return el('div', { class: 'event-page', dataset: { slide: 'map' } },
+    el('h2', { text: T.eventMapTitle }),
+    el('p', { class: 'event-big', 'data-testid': 'event-map-verdict', text: same ? T.eventMapSame(vehicleName(own.c.vehicle)) : T.eventMapVerdict(ownLine.saved, ownLine.longer, vehicleName(own.c.vehicle)) }),
+    el('p', { class: 'event-weight', text: T.eventMapRoutes(routes[pair.fast].name, routes[pair.eco].name, vehicleName(own.c.vehicle)) }),
+    same || rows.length < 2 ? null : el('ul', { class: 'event-map-cars' }, rows.slice(1).map((r) => {
+      const x = line(r);
+      return el('li', { text: T.eventMapOther(vehicleName(r.c.vehicle), x.saved, x.longer) });
+    })));
+}
+
 function summarySlide(rows, routeNames) {
   const verdictRows = rows.map(({ c, res }) => ({ name: vehicleName(c.vehicle), best: res.ranking[0].route }));
   return el('div', { class: 'event-page', dataset: { slide: 'cars' } },
@@ -195,6 +222,8 @@ function makeSlides(cases) {
   out.push(() => cardsSlide(first.c, first.res, u));
   out.push(() => breakdownSlide(first.c, first.res));
   for (const r of more) out.push(() => cardsSlide(r.c, r.res, u));
+  const pair = mapPair(own.routes);
+  if (pair) out.push(() => mapSlide(rows, pair));
   if (rows.length > 1) out.push(() => summarySlide(rows, routeNames));
   return out;
 }

@@ -57,9 +57,14 @@ export async function persist() {
   const local = keep === level ? frag : await encode(stored(keep));
   if (seq !== shareSeq) return;
   $('#share-url').value = url;
-  $('#share-info').textContent = T.linkLength(url.length);
+  $('#share-info').textContent = T.linkLength(url.length) + uploadedNetworkNote();
   diagView.setLinkInfo(hasDiag ? T.diagLinkInfo({ level, len: url.length, fullLen, keep, sh: diagView.shareable(), calibrated: !!diagView.shareable({ extras: level === 'full' })?.calibrated }) : '');
   try { localStorage.setItem(STORE_KEY, local); } catch { /* storage full or disabled: the link still works */ }
+}
+
+/** Said when sharing map routes of an uploaded network: the link cannot carry the network. */
+function uploadedNetworkNote() {
+  return state.routes.some((r) => r.kind === 'map' && r.network && r.network !== 'denver') ? T.linkUploadedNetwork : '';
 }
 
 function linkFor(frag) { return location.origin + location.pathname + '#' + frag; }
@@ -103,7 +108,7 @@ export async function copyLink() {
   let ok = false;
   try { await navigator.clipboard.writeText(url); ok = true; } catch { /* not allowed here */ }
   if (!ok) { const i = $('#share-url'); i.focus(); i.select(); try { ok = document.execCommand('copy'); } catch { ok = false; } }
-  $('#share-info').textContent = T.copied(ok, url.length);
+  $('#share-info').textContent = T.copied(ok, url.length) + uploadedNetworkNote();
 }
 
 /** Builds a decoded comparison completely (routes with nodes, vehicle spec) without touching the page state. */

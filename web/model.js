@@ -132,5 +132,9 @@ export function wrapOnDemand(m) {
     route_plan: (network, req) => J(m.route_plan(network, S(req))),
     /** A network's drawing: {name, attribution, vertices: [[lon, lat]], edges: [{a, b, line}]}. */
     network_outline: (network) => J(m.network_outline(network)),
+    /** An uploaded RouteE Compass dataset (`files`: [{name, text}], decompressed) as a network file's text. */
+    compass_network: (name, files) => m.compass_network(name, S(files)),
+    /** An end typed as text, `req` = {text, places: [{name, lon, lat}], end}: {vertex, lon, lat, vertex_m, road_m, place}. */
+    snap_point: (network, req) => J(m.snap_point(network, S(req))),
   };
 }

@@ -46,7 +46,7 @@ export async function buildRoute(r) {
     return { kind: 'bundled', name: r.name, file: r.file, nodes: out.nodes, distance_m: out.distance_m, time_s: out.time_s, notes: out.notes };
   }
   const out = call('parse_route', 'route.json', call('route_to_json', { name: r.name, nodes: r.nodes }));
-  if (r.kind === 'map') return { kind: 'map', name: r.name, nodes: r.nodes, distance_m: out.distance_m, time_s: out.time_s, vertices: r.vertices, search: r.search };
+  if (r.kind === 'map') return { kind: 'map', name: r.name, nodes: r.nodes, distance_m: out.distance_m, time_s: out.time_s, vertices: r.vertices, plan: r.plan, network: r.network, search: r.search };
   return { kind: 'uploaded', name: r.name, nodes: r.nodes, distance_m: out.distance_m, time_s: out.time_s, outline: r.outline, notes: r.notes };
 }
 

@@ -218,8 +218,12 @@ function onlyKeys(o, keys, where) {
 
 // ---- comparison <-> wire object ----
 
+/** What the map's search found a route as (route_plan's kinds). */
+const MAP_PLANS = ['fastest', 'least', 'weighted', 'pareto'];
+
 /**
- * `state` = {routes: [{name, kind: 'drawn'|'bundled'|'uploaded'|'map', profile?, file?, nodes, vertices? (map)}],
+ * `state` = {routes: [{name, kind: 'drawn'|'bundled'|'uploaded'|'map', profile?, file?, nodes,
+ *   vertices?, network?, plan? (map: the path, its network's id, what the search found it as)}],
  *   vehicle: {preset, overrides} | {custom: spec}, weight, objective, soc, chargeBalance, units,
  *   model: 'default'|'thesis', diagnosis?: see packDiagnosis, view?: 'compare'|'diagnose'}
  */
@@ -234,7 +238,13 @@ export function toWire(state) {
         return w;
       }
       if (r.kind === 'bundled') return { k: 'b', f: r.file, n: r.name };
-      if (r.kind === 'map') return { k: 'm', n: r.name, ...packNodes(r.nodes), x: r.vertices || [] };
+      if (r.kind === 'map') {
+        // The network (when not the bundled one) and what the search found the route as.
+        const m = { k: 'm', n: r.name, ...packNodes(r.nodes), x: r.vertices || [] };
+        if (r.network && r.network !== 'denver') m.w = r.network;
+        if (r.plan && r.plan.length) m.p = r.plan.join(',');
+        return m;
+      }
       return { k: 'u', n: r.name, ...packNodes(r.nodes) };
     }),
     veh: state.vehicle.custom ? { c: state.vehicle.custom } : { p: state.vehicle.preset, o: state.vehicle.overrides || {} },
@@ -287,9 +297,12 @@ export function fromWire(w) {
       return { kind: 'uploaded', name, nodes: unpackNodes(r, at) };
     }
     if (r.k === 'm') {
-      onlyKeys(r, ['k', 'n', 'd', 'v', 'g', 'i', 'x'], at);
+      onlyKeys(r, ['k', 'n', 'd', 'v', 'g', 'i', 'x', 'w', 'p'], at);
       if (!Array.isArray(r.x) || r.x.length > 100000 || !r.x.every((x) => Number.isInteger(x) && x >= 0)) fail(`${at}.vertices: expected a list of vertex numbers`);
-      return { kind: 'map', name, nodes: unpackNodes(r, at), vertices: r.x };
+      const network = r.w === undefined ? 'denver' : str(r.w, `${at}.network`, 200);
+      const plan = r.p === undefined ? [] : str(r.p, `${at}.plan`, 100).split(',');
+      if (!plan.every((k) => MAP_PLANS.includes(k))) fail(`${at}.plan: expected ${MAP_PLANS.join(', ')}, got \`${r.p}\``);
+      return { kind: 'map', name, nodes: unpackNodes(r, at), vertices: r.x, network, plan };
     }
     fail(`${at}.kind: expected d, b, u or m`);
   });

@@ -1,8 +1,8 @@
 // Offline support: caches the page, the model and the bundled routes on
 // first load; afterwards the network is tried first (so updates arrive) and
 // the cache answers when offline. Bump VERSION when the file list changes.
-const VERSION = 'ecoroute-v9';
-const ASSETS = ['./', 'index.html', 'style.css', 'app.js', 'state.js', 'text.js', 'messages.js', 'engine.js', 'vehicle-form.js', 'routes-panel.js', 'results.js', 'link.js', 'event-mode.js', 'dom.js', 'chart.js', 'share.js', 'editor.js', 'diagnose.js', 'diagnose-worker.js', 'model.js', 'pkg/ecoroute.js', 'pkg/ecoroute_bg.wasm', 'pkg-diagnose/ecoroute.js', 'pkg-diagnose/ecoroute_bg.wasm', 'routes/index.json', 'presets/all.json', 'map.js', 'routes/networks/denver.json'];
+const VERSION = 'ecoroute-v10';
+const ASSETS = ['./', 'index.html', 'style.css', 'app.js', 'state.js', 'text.js', 'messages.js', 'engine.js', 'vehicle-form.js', 'routes-panel.js', 'results.js', 'link.js', 'event-mode.js', 'dom.js', 'chart.js', 'share.js', 'editor.js', 'diagnose.js', 'diagnose-worker.js', 'model.js', 'pkg/ecoroute.js', 'pkg/ecoroute_bg.wasm', 'pkg-diagnose/ecoroute.js', 'pkg-diagnose/ecoroute_bg.wasm', 'routes/index.json', 'presets/all.json', 'map.js', 'map-upload.js', 'routes/networks/denver.json', 'routes/networks/denver-places.json'];
 
 // The bundled routes as routes/index.json lists them (one list, shared with
 // the page and scripts/build.sh).

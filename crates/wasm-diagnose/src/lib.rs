@@ -116,6 +116,37 @@ fn half() -> f64 {
     0.5
 }
 
+/// The network last read and the piece costs of the vehicle last asked on
+/// it: the map asks many routes of one network for one car, and reading the
+/// network and simulating every piece is most of a query's time otherwise.
+/// Kept while the same text (compared whole) and the same vehicle come.
+struct Loaded {
+    text: String,
+    net: Network,
+    /// The vehicle (its spec in the form run, as JSON) and its costs.
+    costs: Option<(String, Costs)>,
+}
+
+thread_local! {
+    static LOADED: std::cell::RefCell<Option<Loaded>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` on the network of `text`, read once for as long as the same text comes.
+fn with_network<R>(text: &str, f: impl FnOnce(&mut Loaded) -> Result<R, JsError>) -> Result<R, JsError> {
+    LOADED.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        if slot.as_ref().is_none_or(|l| l.text != text) {
+            *slot = None;
+            let net = ecoroute_io::network::parse("network", text).map_err(err)?;
+            *slot = Some(Loaded { text: text.to_string(), net, costs: None });
+        }
+        match slot.as_mut() {
+            Some(l) => f(l),
+            None => Err(JsError::new("network: not loaded")),
+        }
+    })
+}
+
 /// A found path's drawing: each edge's geometry between its vertices, [lon, lat].
 fn path_coordinates(net: &Network, f: &Found) -> Vec<[f64; 2]> {
     let v0 = &net.vertices[f.vertices[0]];
@@ -157,7 +188,6 @@ fn found_json(net: &Network, name: String, f: &Found) -> serde_json::Value {
 #[wasm_bindgen]
 pub fn route_plan(network: &str, request: &str) -> Result<String, JsError> {
     let r: PlanRequest = from_json("route_plan", request)?;
-    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
     let spec = match r.form.as_deref() {
         None => r.vehicle,
         Some(form) => {
@@ -166,34 +196,45 @@ pub fn route_plan(network: &str, request: &str) -> Result<String, JsError> {
         }
     };
     let v = ecoroute_model::Vehicle::from_spec(&spec).map_err(err)?;
-    let costs = Costs::new(&net, &v).map_err(err)?;
-    let req = Request { origin: r.from, destination: r.to, weight: r.weight, objective: r.objective, pareto: r.pareto, max_labels: MAX_LABELS };
-    let p = plan(&net, &costs, &v, &req).map_err(err)?;
-    let mut routes = vec![
-        found_json(&net, "Fastest".into(), &p.fastest),
-        found_json(&net, "Least energy".into(), &p.least),
-        found_json(&net, format!("Best at {:.2}", r.weight), &p.weighted),
-    ];
-    routes.extend(p.pareto.iter().enumerate().map(|(i, f)| found_json(&net, format!("Pareto {}", i + 1), f)));
-    let objective = serde_json::to_value(r.objective).unwrap_or_default();
-    to_json(&serde_json::json!({
-        "network": net.name,
-        "attribution": net.attribution,
-        "from": r.from,
-        "to": r.to,
-        "weight": r.weight,
-        "objective": objective,
-        "routes": routes,
-    }))
+    let key = serde_json::to_string(&spec).map_err(|e| JsError::new(&e.to_string()))?;
+    with_network(network, |l| {
+        let Loaded { net, costs, .. } = l;
+        if costs.as_ref().is_none_or(|(k, _)| *k != key) {
+            *costs = None;
+            *costs = Some((key, Costs::new(net, &v).map_err(err)?));
+        }
+        let Some((_, costs)) = costs.as_ref() else { return Err(JsError::new("route_plan: no costs")) };
+        let req = Request { origin: r.from, destination: r.to, weight: r.weight, objective: r.objective, pareto: r.pareto, max_labels: MAX_LABELS };
+        let p = plan(net, costs, &v, &req).map_err(err)?;
+        let mut routes = vec![found_json(net, "Fastest".into(), &p.fastest), found_json(net, "Least energy".into(), &p.least), found_json(net, format!("Best at {:.2}", r.weight), &p.weighted)];
+        routes.extend(p.pareto.iter().enumerate().map(|(i, f)| found_json(net, format!("Pareto {}", i + 1), f)));
+        Ok((net.name.clone(), net.attribution.clone(), routes))
+    })
+    .and_then(|(name, attribution, routes)| {
+        let objective = serde_json::to_value(r.objective).unwrap_or_default();
+        to_json(&serde_json::json!({
+            "network": name,
+            "attribution": attribution,
+            "from": r.from,
+            "to": r.to,
+            "weight": r.weight,
+            "objective": objective,
+            "routes": routes,
+        }))
+    })
 }
 
 /// The drawing of a network: its vertices [lon, lat], its edges as
 /// `{a, b, line}`, the polyline [[lon, lat], …] from vertex a to vertex b
-/// through the edge's geometry (the two directions of a road once), its name
-/// and the attribution to show wherever it is drawn.
+/// through the edge's geometry (the two directions of a road once), the
+/// number of directed edges, its name and the attribution to show wherever
+/// it is drawn.
 #[wasm_bindgen]
 pub fn network_outline(network: &str) -> Result<String, JsError> {
-    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
+    with_network(network, |l| outline(&l.net))
+}
+
+fn outline(net: &Network) -> Result<String, JsError> {
     let mut seen = std::collections::HashSet::new();
     let mut edges = Vec::new();
     for e in &net.edges {
@@ -208,7 +249,7 @@ pub fn network_outline(network: &str) -> Result<String, JsError> {
         edges.push(serde_json::json!({ "a": e.from, "b": e.to, "line": line }));
     }
     let vertices: Vec<[f64; 2]> = net.vertices.iter().map(|v| [v.lon_deg, v.lat_deg]).collect();
-    to_json(&serde_json::json!({ "name": net.name, "attribution": net.attribution, "vertices": vertices, "edges": edges }))
+    to_json(&serde_json::json!({ "name": net.name, "attribution": net.attribution, "vertices": vertices, "edges": edges, "directed_edges": net.edges.len() }))
 }
 
 /// An uploaded RouteE Compass dataset (`files`: a JSON array of
@@ -254,7 +295,6 @@ struct SnapRequest {
 pub fn snap_point(network: &str, request: &str) -> Result<String, JsError> {
     use ecoroute_routing::points::{parse_lon_lat, snap, MAX_SNAP_M};
     let r: SnapRequest = from_json("snap_point", request)?;
-    let net = ecoroute_io::network::parse("network", network).map_err(err)?;
     let text = r.text.trim();
     let fail = |m: String| JsError::new(&format!("{}: {m}", r.end));
     let place = r.places.iter().find(|p| p.name.eq_ignore_ascii_case(text));
@@ -264,9 +304,11 @@ pub fn snap_point(network: &str, request: &str) -> Result<String, JsError> {
         (None, Some(Err(m))) => return Err(fail(m)),
         (None, None) => return Err(fail(format!("expected a place of the list or LON, LAT in degrees (e.g. -104.99, 39.75), got `{text}`"))),
     };
-    let s = snap(&net, lon, lat, MAX_SNAP_M).map_err(fail)?;
-    let v = &net.vertices[s.vertex];
-    to_json(&serde_json::json!({ "vertex": s.vertex, "lon": v.lon_deg, "lat": v.lat_deg, "vertex_m": s.vertex_m, "road_m": s.road_m, "place": place.map(|p| p.name.clone()) }))
+    with_network(network, |l| {
+        let s = snap(&l.net, lon, lat, MAX_SNAP_M).map_err(fail)?;
+        let v = &l.net.vertices[s.vertex];
+        to_json(&serde_json::json!({ "vertex": s.vertex, "lon": v.lon_deg, "lat": v.lat_deg, "vertex_m": s.vertex_m, "road_m": s.road_m, "place": place.map(|p| p.name.clone()) }))
+    })
 }
 
 /// Panics on purpose. Not reachable from the page's UI: it lets the tests
