@@ -74,3 +74,48 @@ fn a_plan_on_the_network_comes_back_with_routes_to_compare() {
     let e = message(wasm::route_plan(DENVER, &serde_json::json!({ "vehicle": serde_json::from_str::<Value>(BEV).unwrap(), "from": 3, "to": 3 }).to_string()).unwrap_err());
     assert!(e.contains("same vertex"), "{e}");
 }
+
+const CONV: &str = include_str!("../../../presets/camaro-conv.json");
+
+#[wasm_bindgen_test]
+fn the_kept_network_and_costs_follow_the_vehicle_and_the_network() {
+    // The module keeps the last network and piece costs: a plan after another
+    // car's, or after another network's, must be the one a fresh module gives.
+    let req = |spec: &str| serde_json::json!({ "vehicle": serde_json::from_str::<Value>(spec).unwrap(), "from": 10, "to": 400, "form": "default" }).to_string();
+    let energy = |out: String| serde_json::from_str::<Value>(&out).unwrap()["routes"][1]["energy_kj"].as_f64().unwrap();
+    let bev = energy(wasm::route_plan(DENVER, &req(BEV)).unwrap());
+    let conv = energy(wasm::route_plan(DENVER, &req(CONV)).unwrap());
+    assert!(conv > 2.0 * bev, "petrol {conv} kJ, BEV {bev} kJ");
+    let tiny = r#"{"format":"ecoroute-network/1","name":"tiny","classes":["primary"],"vertices":[[0,0,0],[0.001,0,0]],"edges":[[0,1,85,36,0,0,90,90,[]]]}"#;
+    let e = message(wasm::route_plan(tiny, &req(BEV)).unwrap_err());
+    assert!(e.contains("vertex 10 is not in the network"), "{e}");
+    assert_eq!(energy(wasm::route_plan(DENVER, &req(BEV)).unwrap()), bev);
+}
+
+#[wasm_bindgen_test]
+fn typed_ends_and_uploaded_datasets_come_back_or_say_why() {
+    let places = serde_json::json!([{ "name": "Coors Field", "lon": -104.994308, "lat": 39.754306 }]);
+    let snap = |text: &str| wasm::snap_point(DENVER, &serde_json::json!({ "text": text, "places": places, "end": "To" }).to_string());
+    let s: Value = serde_json::from_str(&snap("coors field").unwrap()).unwrap();
+    assert_eq!(s["place"], "Coors Field");
+    assert!(s["vertex_m"].as_f64().unwrap() < 30.0, "{s}");
+    let p: Value = serde_json::from_str(&snap("-104.9848634, 39.7400593").unwrap()).unwrap();
+    assert_eq!(p["vertex"], 0);
+    let e = message(snap("-105.1, 39.75").unwrap_err());
+    assert!(e.starts_with("To: the point -105.1, 39.75 is 8431 m from the nearest road of downtown-denver"), "{e}");
+    let e = message(snap("Mile High").unwrap_err());
+    assert!(e.contains("got `Mile High`"), "{e}");
+    let files = serde_json::json!([
+        { "name": "vertices-compass.csv", "text": "vertex_id,x,y\n0,-104.98,39.74\n1,-104.97,39.74\n" },
+        { "name": "edges-compass.csv", "text": "edge_id,src_vertex_id,dst_vertex_id,distance\n0,0,1,855.0\n1,1,0,855.0\n" },
+        { "name": "edges-grade-enumerated.txt", "text": "0.01\n-0.01\n" },
+        { "name": "edges-posted-speed-enumerated.txt", "text": "48.3\n40.2\n" },
+    ]);
+    let text = wasm::compass_network("two", &files.to_string()).unwrap();
+    let o: Value = serde_json::from_str(&wasm::network_outline(&text).unwrap()).unwrap();
+    assert_eq!((o["name"].as_str(), o["directed_edges"].as_u64()), (Some("two"), Some(2)));
+    let mut broken = files.clone();
+    broken[2]["text"] = "0.01\nsteep\n".into();
+    let e = message(wasm::compass_network("two", &broken.to_string()).unwrap_err());
+    assert_eq!(e, "edges-grade-enumerated.txt: line 2: grade: expected a number, got `steep`");
+}
