@@ -155,6 +155,31 @@ pub struct CompassFiles<'a> {
     pub road_class: Option<(&'a str, &'a str)>,
     /// `edges-headings-enumerated.csv` (optional): arrival_heading,departure_heading.
     pub headings: Option<(&'a str, &'a str)>,
+    /// `edges-geometries-enumerated.txt` (optional): one WKT `LINESTRING (lon lat, …)`
+    /// a line, for drawing.
+    pub geometries: Option<(&'a str, &'a str)>,
+}
+
+/// The interior points of a WKT `LINESTRING (lon lat, …)` (its ends are the
+/// edge's vertices).
+fn linestring(file: &str, line: usize, text: &str) -> Result<Vec<[f64; 2]>> {
+    let bad = || {
+        let shown: String = text.chars().take(60).collect();
+        Error::line(file, line, format!("geometry: expected LINESTRING (lon lat, ...), got `{shown}`"))
+    };
+    let inner = text.trim().strip_prefix("LINESTRING").map(str::trim).and_then(|t| t.strip_prefix('(')).and_then(|t| t.strip_suffix(')')).ok_or_else(bad)?;
+    let mut pts = Vec::new();
+    for p in inner.split(',') {
+        let mut xy = p.split_whitespace().map(|c| c.parse::<f64>().ok().filter(|x| x.is_finite()));
+        match (xy.next().flatten(), xy.next().flatten(), xy.next()) {
+            (Some(x), Some(y), None) => pts.push([x, y]),
+            _ => return Err(bad()),
+        }
+    }
+    if pts.len() < 2 {
+        return Err(bad());
+    }
+    Ok(pts[1..pts.len() - 1].to_vec())
 }
 
 /// A CSV's data rows as cells, with their 1-based lines, after checking the
@@ -229,6 +254,10 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
         }
         None => None,
     };
+    let geometries = match f.geometries {
+        Some((gf, gt)) => Some(enumerated(gf, gt, n)?.into_iter().map(|(line, l)| linestring(gf, line, &l)).collect::<Result<Vec<_>>>()?),
+        None => None,
+    };
     let mut classes: Vec<String> = Vec::new();
     let mut edges = Vec::with_capacity(n);
     for (k, (line, row)) in erows.into_iter().enumerate() {
@@ -255,7 +284,7 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
                 _ => (0.0, 0.0),
             },
         };
-        let e = Edge { from, to, length_m: cell(ef, line, &row, 3, "distance")?, speed_mps: s * MPS_PER_KPH, grade_pct: g * 100.0, class, heading_start_deg: h0, heading_end_deg: h1, geometry: Vec::new() };
+        let e = Edge { from, to, length_m: cell(ef, line, &row, 3, "distance")?, speed_mps: s * MPS_PER_KPH, grade_pct: g * 100.0, class, heading_start_deg: h0, heading_end_deg: h1, geometry: geometries.as_ref().map(|g| g[k].clone()).unwrap_or_default() };
         if !(e.speed_mps > 0.0) {
             return Err(Error::line(sf, speed[k].0, format!("speed: expected a posted speed above 0 kph, got {} kph", show(s))));
         }
@@ -308,7 +337,7 @@ pub fn write(net: &Network) -> String {
 }
 
 /// The files of a dataset Compass' `.gz` or plain, with or without a folder.
-const COMPASS_NAMES: [&str; 6] = ["vertices-compass.csv", "edges-compass.csv", "edges-grade-enumerated.txt", "edges-posted-speed-enumerated.txt", "edges-road-class-enumerated.txt", "edges-headings-enumerated.csv"];
+const COMPASS_NAMES: [&str; 7] = ["vertices-compass.csv", "edges-compass.csv", "edges-grade-enumerated.txt", "edges-posted-speed-enumerated.txt", "edges-road-class-enumerated.txt", "edges-headings-enumerated.csv", "edges-geometries-enumerated.txt"];
 
 /// Reads a Compass dataset from a set of uploaded files `(name, text)` (the
 /// page's folder or files, already decompressed): each file is known by its
@@ -322,7 +351,7 @@ pub fn parse_compass_named(name: &str, files: &[(&str, &str)]) -> Result<Network
         return Err(Error::input("RouteE Compass dataset", format!("{} missing (choose the dataset's folder, or all of its files)", missing.iter().map(|n| format!("{n}(.gz)")).collect::<Vec<_>>().join(", "))));
     }
     let mut req = |k: usize| got[k].take().unwrap_or(("", ""));
-    let f = CompassFiles { vertices: req(0), edges: req(1), grade: req(2), speed: req(3), road_class: got[4], headings: got[5] };
+    let f = CompassFiles { vertices: req(0), edges: req(1), grade: req(2), speed: req(3), road_class: got[4], headings: got[5], geometries: got[6] };
     let mut net = parse_compass(&f)?;
     net.name = name.to_string();
     Ok(net)
@@ -368,7 +397,7 @@ mod tests {
     }
 
     fn compass<'a>(v: &'a str, e: &'a str, g: &'a str, s: &'a str) -> Result<Network> {
-        parse_compass(&CompassFiles { vertices: ("vertices-compass.csv", v), edges: ("edges-compass.csv", e), grade: ("edges-grade-enumerated.txt", g), speed: ("edges-posted-speed-enumerated.txt", s), road_class: Some(("edges-road-class-enumerated.txt", "primary\n\"['secondary', 'primary']\"\n")), headings: None })
+        parse_compass(&CompassFiles { vertices: ("vertices-compass.csv", v), edges: ("edges-compass.csv", e), grade: ("edges-grade-enumerated.txt", g), speed: ("edges-posted-speed-enumerated.txt", s), road_class: Some(("edges-road-class-enumerated.txt", "primary\n\"['secondary', 'primary']\"\n")), headings: None, geometries: None })
     }
 
     const V: &str = "vertex_id,x,y\n0,-104.98,39.74\n1,-104.97,39.74\n";
@@ -400,6 +429,11 @@ mod tests {
         let n = parse_compass_named("denver", &files).unwrap();
         assert_eq!((n.name.as_str(), n.edges.len()), ("denver", 2));
         assert_eq!(parse_compass_named("d", &files[1..3]).unwrap_err().to_string(), "RouteE Compass dataset: vertices-compass.csv(.gz), edges-posted-speed-enumerated.txt(.gz) missing (choose the dataset's folder, or all of its files)");
+        let geo = [files[0], files[1], files[2], files[3], ("edges-geometries-enumerated.txt", "LINESTRING (-104.98 39.74, -104.975 39.7401, -104.97 39.74)\nLINESTRING (-104.97 39.74, -104.98 39.74)\n")];
+        let g = parse_compass_named("d", &geo).unwrap();
+        assert_eq!((g.edges[0].geometry.clone(), g.edges[1].geometry.len()), (vec![[-104.975, 39.7401]], 0));
+        let bad_geo = [geo[0], geo[1], geo[2], geo[3], ("edges-geometries-enumerated.txt", "LINESTRING (-104.98 39.74, -104.97 39.74)\nPOINT (-104.97 39.74)\n")];
+        assert_eq!(parse_compass_named("d", &bad_geo).unwrap_err().to_string(), "edges-geometries-enumerated.txt: line 2: geometry: expected LINESTRING (lon lat, ...), got `POINT (-104.97 39.74)`");
         let broken = [files[0], files[1], ("edges-grade-enumerated.txt.gz", "0.01\nsteep\n"), files[3]];
         assert_eq!(parse_compass_named("d", &broken).unwrap_err().to_string(), "edges-grade-enumerated.txt.gz: line 2: grade: expected a number, got `steep`");
     }

@@ -33,6 +33,7 @@ fn load_network(a: &RouteArgs) -> Result<Network, Failure> {
             };
             let class = optional("edges-road-class-enumerated.txt.gz")?;
             let heads = optional("edges-headings-enumerated.csv.gz")?;
+            let geoms = optional("edges-geometries-enumerated.txt.gz")?;
             let paths: Vec<String> = names.iter().map(|n| p(n)).collect();
             let f = CompassFiles {
                 vertices: (&paths[0], &texts[0]),
@@ -41,6 +42,7 @@ fn load_network(a: &RouteArgs) -> Result<Network, Failure> {
                 speed: (&paths[3], &texts[3]),
                 road_class: class.as_ref().map(|(t, n)| (n.as_str(), t.as_str())),
                 headings: heads.as_ref().map(|(t, n)| (n.as_str(), t.as_str())),
+                geometries: geoms.as_ref().map(|(t, n)| (n.as_str(), t.as_str())),
             };
             Ok(netio::parse_compass(&f)?)
         }
