@@ -135,7 +135,7 @@ thread_local! {
 fn with_network<R>(text: &str, f: impl FnOnce(&mut Loaded) -> Result<R, JsError>) -> Result<R, JsError> {
     LOADED.with(|cell| {
         let mut slot = cell.borrow_mut();
-        if slot.as_ref().is_none_or(|l| l.text != text) {
+        if !matches!(slot.as_ref(), Some(l) if l.text == text) {
             *slot = None;
             let net = ecoroute_io::network::parse("network", text).map_err(err)?;
             *slot = Some(Loaded { text: text.to_string(), net, costs: None });
@@ -199,7 +199,7 @@ pub fn route_plan(network: &str, request: &str) -> Result<String, JsError> {
     let key = serde_json::to_string(&spec).map_err(|e| JsError::new(&e.to_string()))?;
     with_network(network, |l| {
         let Loaded { net, costs, .. } = l;
-        if costs.as_ref().is_none_or(|(k, _)| *k != key) {
+        if !matches!(costs.as_ref(), Some((k, _)) if *k == key) {
             *costs = None;
             *costs = Some((key, Costs::new(net, &v).map_err(err)?));
         }
