@@ -155,6 +155,31 @@ pub struct CompassFiles<'a> {
     pub road_class: Option<(&'a str, &'a str)>,
     /// `edges-headings-enumerated.csv` (optional): arrival_heading,departure_heading.
     pub headings: Option<(&'a str, &'a str)>,
+    /// `edges-geometries-enumerated.txt` (optional): one WKT `LINESTRING (lon lat, …)`
+    /// a line, for drawing.
+    pub geometries: Option<(&'a str, &'a str)>,
+}
+
+/// The interior points of a WKT `LINESTRING (lon lat, …)` (its ends are the
+/// edge's vertices).
+fn linestring(file: &str, line: usize, text: &str) -> Result<Vec<[f64; 2]>> {
+    let bad = || {
+        let shown: String = text.chars().take(60).collect();
+        Error::line(file, line, format!("geometry: expected LINESTRING (lon lat, ...), got `{shown}`"))
+    };
+    let inner = text.trim().strip_prefix("LINESTRING").map(str::trim).and_then(|t| t.strip_prefix('(')).and_then(|t| t.strip_suffix(')')).ok_or_else(bad)?;
+    let mut pts = Vec::new();
+    for p in inner.split(',') {
+        let mut xy = p.split_whitespace().map(|c| c.parse::<f64>().ok().filter(|x| x.is_finite()));
+        match (xy.next().flatten(), xy.next().flatten(), xy.next()) {
+            (Some(x), Some(y), None) => pts.push([x, y]),
+            _ => return Err(bad()),
+        }
+    }
+    if pts.len() < 2 {
+        return Err(bad());
+    }
+    Ok(pts[1..pts.len() - 1].to_vec())
 }
 
 /// A CSV's data rows as cells, with their 1-based lines, after checking the
@@ -229,6 +254,10 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
         }
         None => None,
     };
+    let geometries = match f.geometries {
+        Some((gf, gt)) => Some(enumerated(gf, gt, n)?.into_iter().map(|(line, l)| linestring(gf, line, &l)).collect::<Result<Vec<_>>>()?),
+        None => None,
+    };
     let mut classes: Vec<String> = Vec::new();
     let mut edges = Vec::with_capacity(n);
     for (k, (line, row)) in erows.into_iter().enumerate() {
@@ -255,7 +284,7 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
                 _ => (0.0, 0.0),
             },
         };
-        let e = Edge { from, to, length_m: cell(ef, line, &row, 3, "distance")?, speed_mps: s * MPS_PER_KPH, grade_pct: g * 100.0, class, heading_start_deg: h0, heading_end_deg: h1, geometry: Vec::new() };
+        let e = Edge { from, to, length_m: cell(ef, line, &row, 3, "distance")?, speed_mps: s * MPS_PER_KPH, grade_pct: g * 100.0, class, heading_start_deg: h0, heading_end_deg: h1, geometry: geometries.as_ref().map(|g| g[k].clone()).unwrap_or_default() };
         if !(e.speed_mps > 0.0) {
             return Err(Error::line(sf, speed[k].0, format!("speed: expected a posted speed above 0 kph, got {} kph", show(s))));
         }
@@ -270,6 +299,61 @@ pub fn parse_compass(f: &CompassFiles) -> Result<Network> {
         }
         other => other,
     })?;
+    Ok(net)
+}
+
+/// The compact file of a network (what [`parse`] reads): the page turns an
+/// uploaded Compass dataset into one, so that it is drawn and routed like
+/// the bundled network. Geometry is written as micro-degree steps.
+pub fn write(net: &Network) -> String {
+    let vertices: Vec<serde_json::Value> = net.vertices.iter().map(|v| serde_json::json!([v.lon_deg, v.lat_deg, u8::from(v.stop)])).collect();
+    let micro = |x: f64| (x * 1e6).round() as i64;
+    let edges: Vec<serde_json::Value> = net
+        .edges
+        .iter()
+        .map(|e| {
+            let v = &net.vertices[e.from];
+            let (mut x, mut y) = (micro(v.lon_deg), micro(v.lat_deg));
+            let mut steps = Vec::with_capacity(2 * e.geometry.len());
+            for p in &e.geometry {
+                let (px, py) = (micro(p[0]), micro(p[1]));
+                steps.extend([px - x, py - y]);
+                (x, y) = (px, py);
+            }
+            serde_json::json!([e.from, e.to, e.length_m, e.speed_mps / MPS_PER_KPH, e.grade_pct / 100.0, e.class, e.heading_start_deg, e.heading_end_deg, steps])
+        })
+        .collect();
+    serde_json::json!({
+        "format": FORMAT,
+        "name": net.name,
+        "attribution": net.attribution,
+        "classes": net.classes,
+        "vertex_columns": ["lon", "lat", "stop"],
+        "edge_columns": ["from", "to", "length_m", "speed_kph", "grade", "class", "heading_start_deg", "heading_end_deg", "geometry"],
+        "vertices": vertices,
+        "edges": edges,
+    })
+    .to_string()
+}
+
+/// The files of a dataset Compass' `.gz` or plain, with or without a folder.
+const COMPASS_NAMES: [&str; 7] = ["vertices-compass.csv", "edges-compass.csv", "edges-grade-enumerated.txt", "edges-posted-speed-enumerated.txt", "edges-road-class-enumerated.txt", "edges-headings-enumerated.csv", "edges-geometries-enumerated.txt"];
+
+/// Reads a Compass dataset from a set of uploaded files `(name, text)` (the
+/// page's folder or files, already decompressed): each file is known by its
+/// name without folder and `.gz`; other files are ignored. The network is
+/// called `name`.
+pub fn parse_compass_named(name: &str, files: &[(&str, &str)]) -> Result<Network> {
+    let find = |want: &str| files.iter().find(|(n, _)| n.rsplit(['/', '\\']).next().unwrap_or(n).trim_end_matches(".gz") == want).copied();
+    let mut got = COMPASS_NAMES.map(find);
+    let missing: Vec<&str> = COMPASS_NAMES[..4].iter().zip(&got).filter(|(_, f)| f.is_none()).map(|(n, _)| *n).collect();
+    if !missing.is_empty() {
+        return Err(Error::input("RouteE Compass dataset", format!("{} missing (choose the dataset's folder, or all of its files)", missing.iter().map(|n| format!("{n}(.gz)")).collect::<Vec<_>>().join(", "))));
+    }
+    let mut req = |k: usize| got[k].take().unwrap_or(("", ""));
+    let f = CompassFiles { vertices: req(0), edges: req(1), grade: req(2), speed: req(3), road_class: got[4], headings: got[5], geometries: got[6] };
+    let mut net = parse_compass(&f)?;
+    net.name = name.to_string();
     Ok(net)
 }
 
@@ -313,7 +397,7 @@ mod tests {
     }
 
     fn compass<'a>(v: &'a str, e: &'a str, g: &'a str, s: &'a str) -> Result<Network> {
-        parse_compass(&CompassFiles { vertices: ("vertices-compass.csv", v), edges: ("edges-compass.csv", e), grade: ("edges-grade-enumerated.txt", g), speed: ("edges-posted-speed-enumerated.txt", s), road_class: Some(("edges-road-class-enumerated.txt", "primary\n\"['secondary', 'primary']\"\n")), headings: None })
+        parse_compass(&CompassFiles { vertices: ("vertices-compass.csv", v), edges: ("edges-compass.csv", e), grade: ("edges-grade-enumerated.txt", g), speed: ("edges-posted-speed-enumerated.txt", s), road_class: Some(("edges-road-class-enumerated.txt", "primary\n\"['secondary', 'primary']\"\n")), headings: None, geometries: None })
     }
 
     const V: &str = "vertex_id,x,y\n0,-104.98,39.74\n1,-104.97,39.74\n";
@@ -326,6 +410,32 @@ mod tests {
         assert_eq!(n.classes, vec!["primary", "secondary"]);
         assert!((n.edges[0].heading_start_deg - 90.0).abs() < 1e-9 && (n.edges[1].heading_start_deg - 270.0).abs() < 1e-9);
         assert!((n.edges[1].grade_pct + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn written_compact_files_read_back() {
+        let n = parse("t.json", GOOD).unwrap();
+        let back = parse("w.json", &write(&n)).unwrap();
+        assert_eq!((back.vertices.clone(), back.classes.clone(), back.name.clone()), (n.vertices.clone(), n.classes.clone(), n.name.clone()));
+        for (a, b) in n.edges.iter().zip(&back.edges) {
+            assert_eq!((a.from, a.to, a.class, &a.geometry), (b.from, b.to, b.class, &b.geometry));
+            assert!((a.speed_mps - b.speed_mps).abs() < 1e-12 && (a.grade_pct - b.grade_pct).abs() < 1e-12 && a.length_m == b.length_m);
+        }
+    }
+
+    #[test]
+    fn an_uploaded_dataset_is_known_by_its_file_names() {
+        let files = [("denver/vertices-compass.csv.gz", V), ("denver/edges-compass.csv.gz", E), ("edges-grade-enumerated.txt", "0.01\n-0.01\n"), ("edges-posted-speed-enumerated.txt.gz", "48.3\n40.2\n"), ("osm_default_speed.toml", "x")];
+        let n = parse_compass_named("denver", &files).unwrap();
+        assert_eq!((n.name.as_str(), n.edges.len()), ("denver", 2));
+        assert_eq!(parse_compass_named("d", &files[1..3]).unwrap_err().to_string(), "RouteE Compass dataset: vertices-compass.csv(.gz), edges-posted-speed-enumerated.txt(.gz) missing (choose the dataset's folder, or all of its files)");
+        let geo = [files[0], files[1], files[2], files[3], ("edges-geometries-enumerated.txt", "LINESTRING (-104.98 39.74, -104.975 39.7401, -104.97 39.74)\nLINESTRING (-104.97 39.74, -104.98 39.74)\n")];
+        let g = parse_compass_named("d", &geo).unwrap();
+        assert_eq!((g.edges[0].geometry.clone(), g.edges[1].geometry.len()), (vec![[-104.975, 39.7401]], 0));
+        let bad_geo = [geo[0], geo[1], geo[2], geo[3], ("edges-geometries-enumerated.txt", "LINESTRING (-104.98 39.74, -104.97 39.74)\nPOINT (-104.97 39.74)\n")];
+        assert_eq!(parse_compass_named("d", &bad_geo).unwrap_err().to_string(), "edges-geometries-enumerated.txt: line 2: geometry: expected LINESTRING (lon lat, ...), got `POINT (-104.97 39.74)`");
+        let broken = [files[0], files[1], ("edges-grade-enumerated.txt.gz", "0.01\nsteep\n"), files[3]];
+        assert_eq!(parse_compass_named("d", &broken).unwrap_err().to_string(), "edges-grade-enumerated.txt.gz: line 2: grade: expected a number, got `steep`");
     }
 
     #[test]
