@@ -41,6 +41,19 @@ fn json_has_three_simulated_routes_with_their_estimates() {
     assert!(e("least") <= e("weighted") + 1e-9 && e("weighted") <= e("fastest") + 1e-9);
     let pareto = v["pareto"].as_array().unwrap();
     assert!(!pareto.is_empty());
+    // The list: each route labelled, with the same figures.
+    let routes = v["routes"].as_array().unwrap();
+    let labels: Vec<&str> = routes.iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(&labels[..3], ["fastest", "least_energy", "weighted"]);
+    assert_eq!(routes.len(), 3 + pareto.len());
+    assert!(labels[3..].iter().all(|l| *l == "pareto"));
+    for (r, k) in routes.iter().zip(["fastest", "least", "weighted"]) {
+        assert_eq!(r["energy_kj"], v[k]["simulation"]["energy_kj"], "{k}");
+        assert_eq!(r["time_s"], v[k]["simulation"]["time_s"], "{k}");
+        assert_eq!(r["edges"], v[k]["edges"], "{k}");
+        assert!(r["search_energy_kj"].is_number() && r["distance_m"].is_number() && r["coordinates"].is_array(), "{k}");
+    }
+    assert!(v["query_ms"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -155,7 +155,9 @@ pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
     let (to, to_m, to_road_m) = endpoint(&net, "to", a.to.as_ref())?;
     let costs = Costs::new(&net, &v)?;
     let req = Request { origin: from, destination: to, weight, objective: a.objective, pareto: a.pareto, max_labels };
+    let t0 = std::time::Instant::now();
     let p = plan(&net, &costs, &v, &req)?;
+    let query_ms = t0.elapsed().as_secs_f64() * 1e3;
     let objective = serde_json::to_value(a.objective).expect("serializable");
     let objective = objective.as_str().unwrap_or("");
     if let Some(dir) = &a.export {
@@ -177,6 +179,8 @@ pub(crate) fn cmd_route(a: &RouteArgs) -> Result<(), Failure> {
             "least": found_json(&net, &v, &p.least),
             "weighted": found_json(&net, &v, &p.weighted),
             "pareto": p.pareto.iter().map(|f| found_json(&net, &v, f)).collect::<Vec<_>>(),
+            "routes": routes_json(&net, &p, objective),
+            "query_ms": query_ms,
         });
         say!("{}", serde_json::to_string_pretty(&doc).expect("serializable"));
         return Ok(());
@@ -238,6 +242,19 @@ fn read_pairs(file: &str, text: &str) -> Result<Vec<Pair>, Failure> {
 /// time (the search and the simulations; the pieces' costs are computed
 /// once for the run). A pair that cannot be routed is a line with its
 /// `error`, and the run goes on; the command then fails saying how many.
+/// The plan's routes as the list: each with its `label`
+/// (`fastest`, `least_energy`, …, `weighted`, `pareto`), its time,
+/// distance, simulated and searched energy, edges and drawing.
+fn routes_json(net: &Network, p: &Plan, objective: &str) -> Vec<serde_json::Value> {
+    labelled(p, objective)
+        .into_iter()
+        .map(|(label, _, f)| {
+            let s = &f.result.summary;
+            serde_json::json!({ "label": label, "time_s": s.time_s, "distance_m": s.distance_m, "energy_kj": s.energy_kj, "search_energy_kj": f.estimate[1], "edges": f.edges, "coordinates": coordinates(net, f) })
+        })
+        .collect()
+}
+
 fn run_pairs(net: &Network, v: &Vehicle, costs: &Costs, pairs: &[Pair], base: &Request) -> Result<(), Failure> {
     let objective = serde_json::to_value(base.objective).expect("serializable");
     let objective = objective.as_str().unwrap_or("");
@@ -249,13 +266,7 @@ fn run_pairs(net: &Network, v: &Vehicle, costs: &Costs, pairs: &[Pair], base: &R
             let (to, to_m) = snap_point(net, "to", pair.to.0, pair.to.1)?;
             let p = plan(net, costs, v, &Request { origin: from, destination: to, ..base.clone() })?;
             let query_ms = t0.elapsed().as_secs_f64() * 1e3;
-            let routes: Vec<serde_json::Value> = labelled(&p, objective)
-                .into_iter()
-                .map(|(label, _, f)| {
-                    let s = &f.result.summary;
-                    serde_json::json!({ "label": label, "time_s": s.time_s, "distance_m": s.distance_m, "energy_kj": s.energy_kj, "search_energy_kj": f.estimate[1], "edges": f.edges, "coordinates": coordinates(net, f) })
-                })
-                .collect();
+            let routes = routes_json(net, &p, objective);
             let point = |x: usize, d: f64| serde_json::json!({ "vertex": x, "lon": net.vertices[x].lon_deg, "lat": net.vertices[x].lat_deg, "snapped_m": d });
             Ok(serde_json::json!({ "line": pair.line, "from": point(from, from_m), "to": point(to, to_m), "routes": routes, "query_ms": query_ms }))
         };
