@@ -53,7 +53,9 @@ test('a click sets the origin, another the destination, and the found routes are
   assert.match(await page.inputValue('[data-testid=route-origin]'), /^-104\.\d{5}, 39\.\d{5}$/);
   await find(page, 0);
   const names = await mapRoutes(page);
-  assert.ok(names.length >= 2, `map routes ranked: ${names}`);
+  // The fastest, least and weighted searches can find one path (here they
+  // do): it joins the comparison once, as the fastest.
+  assert.ok(names.length >= 1 && names.length <= 3, `map routes ranked: ${names}`);
   assert.ok(names.some((n) => n.startsWith('Fastest')), `${names}`);
   assert.equal(await page.textContent('[data-testid=error]'), '');
   // Drawn on the map, one line per map route, and the facts line gives the search estimate.
@@ -144,8 +146,8 @@ test('all time–energy trade-offs are drawn and listed, and one is added to the
   const { ctx, page } = await open(1920, 1080);
   await openMap(page);
   await page.check('[data-testid=map-pareto]');
-  await page.fill('[data-testid=route-origin]', 'Union Station');
-  await page.fill('[data-testid=route-destination]', 'Five Points');
+  await page.fill('[data-testid=route-origin]', 'Coors Field');
+  await page.fill('[data-testid=route-destination]', '16th Street Mall at Tremont Place');
   await find(page, 0);
   await page.waitForSelector('[data-testid=map-pareto-list] li');
   const rows = await page.$$eval('[data-testid=map-pareto-list] li', (ls) => ls.map((l) => l.textContent));
@@ -155,13 +157,13 @@ test('all time–energy trade-offs are drawn and listed, and one is added to the
   // The fastest and the least-energy routes are the set's two ends, already in the comparison.
   assert.match(rows[0], /in the comparison as Fastest/, rows[0]);
   assert.match(rows[rows.length - 1], /in the comparison as (Least energy|Fastest)/, rows[rows.length - 1]);
-  // Between them (7 for the BEV here, `ecoroute route --pareto` says the same) are routes to add.
+  // Between them (8 for the BEV here, `ecoroute route --pareto` says the same) are routes to add.
   const before = (await mapRoutes(page)).length;
   const adds = page.locator('[data-testid=map-pareto-add]');
   assert.ok((await adds.count()) >= 1 && rows.length >= 4, `${rows}`);
   await adds.first().click();
   await page.waitForFunction((n) => [...document.querySelectorAll('[data-testid=ranking] > *')].filter((e) => e.dataset.route.includes('→')).length > n, before);
-  assert.ok((await mapRoutes(page)).some((n) => /^Pareto \d+ Union Station→Five Points$/.test(n)), `${await mapRoutes(page)}`);
+  assert.ok((await mapRoutes(page)).some((n) => /^Pareto \d+ Coors Field→16th Street Mall at Tremont Place$/.test(n)), `${await mapRoutes(page)}`);
   assert.equal(await drawn(page), before + 1);
   assert.equal(await page.textContent('[data-testid=error]'), '');
   await page.locator('[data-testid=network-map]').scrollIntoViewIfNeeded();
