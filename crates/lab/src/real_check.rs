@@ -15,7 +15,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ecoroute_diagnosis::{self as diagnosis, effects::Verdict, Adjusted, Diagnosis};
+use ecoroute_diagnosis::{self as diagnosis, Adjusted, Diagnosis};
 
 use crate::error::{Error, Result};
 use crate::io::measured::{self, MeasuredTrip};
@@ -56,7 +56,6 @@ pub struct RealCase {
     pub gap_after_pct: f64,
     pub band_pct: f64,
     pub mean_ambient_c: Option<f64>,
-    pub headline_effects: Vec<String>,
     /// The best candidates: name, magnitudes, held-out gap after, score
     /// relative to the model as it is.
     pub candidates: Vec<(String, String, f64, f64)>,
@@ -181,7 +180,6 @@ fn case(kind: &'static str, d: &Diagnosis, adj: &Adjusted, cal: &[&str], truth: 
         gap_after_pct: d.gap_after_pct,
         band_pct: d.noise_band_pct,
         mean_ambient_c: d.mean_ambient_c,
-        headline_effects: d.verdict_effects.iter().map(|e| e.name().to_string()).collect(),
         candidates: d.effects.iter().take(6).map(|e| (e.name.clone(), e.params.iter().map(|p| format!("{:.3}", p.magnitude)).collect::<Vec<_>>().join("; "), e.heldout_gap_after_pct, e.score_rel)).collect(),
         reason: d.verdict_reason.clone(),
     }
@@ -287,9 +285,4 @@ pub fn confusion_markdown(cases: &[RealCase]) -> String {
         s += &format!("| {t} | {} | {} | {ok} ({:.0} %) |\n", cells.join(" | "), row.len(), 100.0 * ok as f64 / row.len().max(1) as f64);
     }
     s
-}
-
-/// Whether a verdict is one of the effects or an answer without one.
-pub fn is_effect(verdict: &str) -> bool {
-    !matches!(Verdict::parse(verdict), Some(Verdict::None | Verdict::Unexplained) | None)
 }

@@ -18,8 +18,8 @@
 //!   (EU label class B);
 //! - single-speed reduction 9.665 (BMW's).
 
-/// Standard gravity, m/s².
-const G: f64 = 9.81;
+use crate::car::G;
+
 /// Air density at 20 °C and 1013 hPa, kg/m³ (scaled by 293.15 / T with an
 /// ambient temperature).
 const RHO_20C: f64 = 1.204;
