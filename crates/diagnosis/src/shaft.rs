@@ -88,6 +88,29 @@ pub struct OnMeasuredShaft<'a> {
     pub data: &'a TripData,
     torque_nm: Vec<f64>,
     motor_rad_s: Vec<f64>,
+    /// With [`OnMeasuredShaft::with_road`]: the road side on the model and
+    /// the vehicle and shaft windows it is diagnosed from.
+    road: Option<RoadBehind>,
+}
+
+/// A road effect the battery shows but the logged torque does not: the
+/// model's change of the shaft energy per window for the candidate, taken
+/// to the battery through the motor (÷ η driving, × η recovering).
+struct RoadBehind {
+    road: TripData,
+    base: Vehicle,
+    base_post: Vec<(EffectKind, f64)>,
+    base_windows_j: Vec<f64>,
+}
+
+/// The motor and inverter efficiency a road change behind the shaft passes
+/// through (Table 3-4's standard motor is 0.85–0.95 over the urban map).
+pub const ROAD_BEHIND_MOTOR_ETA: f64 = 0.9;
+
+/// The parts of a vehicle a road candidate changes.
+fn road_key(v: &Vehicle) -> [f64; 6] {
+    let g = &v.glider;
+    [g.mass_kg, g.cda_m2, g.headwind_mps, g.crr0, g.crr1_s_per_m, v.regen.as_ref().map_or(0.0, |r| r.fraction)]
 }
 
 impl<'a> OnMeasuredShaft<'a> {
@@ -95,7 +118,20 @@ impl<'a> OnMeasuredShaft<'a> {
         measured_shaft_w(trip, v)?;
         let tq = trip.motor_torque_nm.clone()?;
         let w = trip.speed_mps.iter().map(|s| v.driveline.shaft_speed_rad_s(*s)).collect();
-        Some(OnMeasuredShaft { data, torque_nm: tq, motor_rad_s: w })
+        Some(OnMeasuredShaft { data, torque_nm: tq, motor_rad_s: w, road: None })
+    }
+
+    /// Road candidates act behind the shaft too: a payload, a wind or tyres
+    /// that the battery shows while the logged torque does not (a torque
+    /// estimated from the motor's map or the pedal, a log edited on the
+    /// battery channel alone) are fitted there by their road pattern —
+    /// driving and braking, speed and grade — which an accessory load
+    /// (constant, standstill included) and the motor's losses do not
+    /// follow.
+    pub fn with_road(mut self, road: &TripData, adj: &Adjusted) -> OnMeasuredShaft<'a> {
+        let base_windows_j = road.simulate(&adj.vehicle, &adj.post);
+        self.road = Some(RoadBehind { road: road.clone(), base: adj.vehicle.clone(), base_post: adj.post.clone(), base_windows_j });
+        self
     }
 }
 
@@ -115,12 +151,24 @@ impl Observer for OnMeasuredShaft<'_> {
     /// Battery terminal power = shaft power + motor loss (Eq 3-38, at the
     /// logged torque) + accessories (3.3.4): what `powertrain::electric_side`
     /// adds on the way to the battery.
-    fn simulate(&self, v: &Vehicle, _post: &[(EffectKind, f64)]) -> Vec<f64> {
+    fn simulate(&self, v: &Vehicle, post: &[(EffectKind, f64)]) -> Vec<f64> {
         let Some(m) = &v.motor else { return vec![0.0; self.data.measured_j.len()] };
         let p: Vec<f64> = self.torque_nm.iter().zip(&self.motor_rad_s).map(|(t, w)| t * w + m.loss_w(*t, *w) + v.accessory_w + v.extra_accessory_w).collect();
         let t = &self.data.cum_t_s;
         let c = cumulative(t, &p);
-        crate::io::window_differences(t, &c, &self.data.edges_s)
+        let mut windows = crate::io::window_differences(t, &c, &self.data.edges_s);
+        if let Some(r) = self.road.as_ref().filter(|r| road_key(v) != road_key(&r.base) || post != r.base_post.as_slice()) {
+            let d: Vec<f64> = r.road.simulate(v, post).iter().zip(&r.base_windows_j).map(|(a, b)| a - b).collect();
+            // Only road energy the torque missed shows here: a road that
+            // takes less than the torque says is the motor's losses
+            // over-read (a calibration constant), not a trip's effect.
+            if d.iter().sum::<f64>() > 0.0 {
+                for (w, d) in windows.iter_mut().zip(d) {
+                    *w += if d > 0.0 { d / ROAD_BEHIND_MOTOR_ETA } else { d * ROAD_BEHIND_MOTOR_ETA };
+                }
+            }
+        }
+        windows
     }
 }
 
@@ -163,7 +211,7 @@ pub fn split(trip: &MeasuredTrip, data: &TripData, adj: &Adjusted) -> Option<(Sh
     }
     let battery_model_kj = plain(data).simulate(&adj.vehicle, &adj.post).iter().sum::<f64>() / 1000.0;
     let road_data = data.on_channel(Channel::MotorShaft, &shaft_w);
-    let pt = OnMeasuredShaft::new(data, trip, &adj.vehicle)?;
+    let pt = OnMeasuredShaft::new(data, trip, &adj.vehicle)?.with_road(&road_data, adj);
     // Each side judged against how far one trip strays from another there
     // (wind and road on the road side; loads and losses behind the shaft).
     let floor = |pct: f64| Adjusted { band_floor_pct: pct, ..adj.clone() };

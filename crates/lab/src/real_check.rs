@@ -159,9 +159,12 @@ fn fitted_size(d: &Diagnosis, adj: &Adjusted, truth: &str) -> Option<f64> {
         return None;
     }
     let p = d.verdict_params.iter().find(|p| p.name == truth)?;
+    // A fraction is set, not scaled: its change is from the vehicle it was
+    // fitted on (the split's own, when the split gave the verdict).
+    let fitted_on = if d.verdict_reason.starts_with("split at the motor shaft") { adj.shaft.as_deref().unwrap_or(adj) } else { adj };
     Some(match truth {
         "aero_drag" | "rolling_resistance" => p.magnitude - 1.0,
-        "regen_fraction" => 1.0 - p.magnitude / adj.vehicle.regen.as_ref().map_or(1.0, |r| r.fraction).max(1e-9),
+        "regen_fraction" => 1.0 - p.magnitude / fitted_on.vehicle.regen.as_ref().map_or(1.0, |r| r.fraction).max(1e-9),
         _ => p.magnitude,
     })
 }
