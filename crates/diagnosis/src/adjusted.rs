@@ -38,6 +38,9 @@ pub struct Adjusted {
     /// The noise band is never narrower than this, % (a side's
     /// between-trip band while that side is diagnosed).
     pub band_floor_pct: f64,
+    /// The inertia the logged torque shows on each calibration trip
+    /// (`inertia::per_trip_kg`), kg; empty without a torque.
+    pub inertia_kg: Vec<f64>,
 }
 
 /// The between-trip noise band of each side of the motor shaft, ±%: twice
@@ -54,7 +57,7 @@ pub struct SideBands {
 
 impl Adjusted {
     pub fn new(v: &Vehicle) -> Adjusted {
-        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None, shaft: None, side_bands: None, band_floor_pct: 0.0 }
+        Adjusted { vehicle: v.clone(), post: Vec::new(), applied: Vec::new(), noise_gap_pct: NOISE_GAP_PCT, fixed: Vec::new(), discrepancy: None, drift: None, shaft: None, side_bands: None, band_floor_pct: 0.0, inertia_kg: Vec::new() }
     }
     pub fn with(&self, effects: &[(EffectKind, f64)]) -> Adjusted {
         let mut a = self.clone();

@@ -29,6 +29,9 @@ const MAX_APPLIED: usize = 32;
 /// enough that nothing overflows on a day of driving: a diagnosis on an
 /// accepted state is finite, however odd.
 const MAX_BETA: f64 = 1e7;
+/// A calibration trip's inertia coefficient (`inertia::coefficient_kg`) within this, kg.
+const MIN_INERTIA_KG: f64 = 50.0;
+const MAX_INERTIA_KG: f64 = 100_000.0;
 const MAX_SPEED_MPS: f64 = 1000.0;
 const MAX_POWER_W: f64 = 1e9;
 const MAX_DRIFT_J: f64 = 1e12;
@@ -62,6 +65,9 @@ pub struct ShaftState {
     /// The between-trip bands (a calibration on three trips or more).
     #[serde(default)]
     pub bands: Option<super::SideBands>,
+    /// The inertia the torque shows on each calibration trip, kg.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inertia_kg: Vec<f64>,
 }
 
 /// Identifies a base vehicle: FNV-1a (64 bit) of its derived parameters'
@@ -88,7 +94,7 @@ impl CalibratedState {
             noise_gap_pct: adj.noise_gap_pct,
             discrepancy: adj.discrepancy.clone(),
             drift: adj.drift,
-            shaft: adj.shaft.as_ref().map(|s| ShaftState { applied: s.applied.clone(), fixed: s.fixed.clone(), bands: s.side_bands }),
+            shaft: adj.shaft.as_ref().map(|s| ShaftState { applied: s.applied.clone(), fixed: s.fixed.clone(), bands: s.side_bands, inertia_kg: s.inertia_kg.clone() }),
             report: report.clone(),
         }
     }
@@ -132,6 +138,10 @@ impl CalibratedState {
                 }
                 shaft.side_bands = Some(b);
             }
+            if s.inertia_kg.len() > MAX_APPLIED || s.inertia_kg.iter().any(|m| !m.is_finite() || !(MIN_INERTIA_KG..=MAX_INERTIA_KG).contains(m)) {
+                return Err(bad(format!("shaft.inertia_kg: expected at most {MAX_APPLIED} inertias of {MIN_INERTIA_KG} to {MAX_INERTIA_KG} kg")));
+            }
+            shaft.inertia_kg = s.inertia_kg.clone();
             adj.shaft = Some(Box::new(shaft));
         }
         Ok(adj)

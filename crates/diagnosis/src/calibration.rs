@@ -97,6 +97,7 @@ pub fn calibrate(v: &Vehicle, trip: &MeasuredTrip) -> Result<(Adjusted, Calibrat
     // trip has a motor torque.
     let shaft_effects = shaft_cal.map(|(mut s, reports)| {
         s.side_bands = shaft::between_trip_bands(trip, v);
+        s.inertia_kg = crate::inertia::per_trip_kg(trip, v);
         adj.shaft = Some(Box::new(s));
         reports
     });

@@ -28,6 +28,7 @@ pub mod calibration;
 pub mod discrepancy;
 pub mod effects;
 pub mod fit;
+pub mod inertia;
 pub mod noise;
 pub mod out_and_back;
 pub mod report;
@@ -202,6 +203,37 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
             verdict = Named { verdict: c.verdict, effects: c.effects, reason: c.reason, ties: c.ties };
             verdict_params = c.params;
         }
+    }
+    // A payload the torque shows (`inertia`): the trip's inertia beyond the
+    // calibration trips' band is the verdict, read from the torque before
+    // any energy fit, so the battery gap after it is out of sample; an
+    // effect the powertrain side chose joins it.
+    if let Some(p) = inertia::payload(trip, &shaft_adj.vehicle, &shaft_adj.inertia_kg).filter(inertia::Payload::read) {
+        let mass = |kg: f64| kg * adj.vehicle.glider.mass_kg / p.calibration_kg;
+        let mut eff = vec![(EffectKind::Mass, p.added_kg)];
+        let mut params = vec![ParamReport { name: EffectKind::Mass.name().into(), magnitude: p.added_kg, unit: EffectKind::Mass.unit().into(), uncertainty: mass(p.band_kg / 2.0), at_bound: false }];
+        let mut also = String::new();
+        if let Some(c) = split.as_ref().and_then(|(_, _, pt)| pt.chosen.map(|i| &pt.ranked[i])).filter(|c| c.params.iter().all(|q| q.effect != EffectKind::Mass)) {
+            eff.extend(c.effects());
+            params.extend(c.params.iter().map(|q| ParamReport { name: q.effect.name().into(), magnitude: q.value, unit: q.effect.unit().into(), uncertainty: q.uncertainty, at_bound: q.at_bound }));
+            also = format!("; behind the shaft also {}", c.params.iter().map(|q| q.effect.name()).collect::<Vec<_>>().join(" + "));
+        }
+        let a = adj.with(&eff);
+        let (tr, e) = data.step_energies(&a.vehicle, &a.post);
+        corrected = data.windows_from_steps(&tr, &e);
+        split_steps = Some((e.clone(), e));
+        split_effects = None;
+        none_by_split = false;
+        let reason = format!(
+            "the logged torque shows {:+.0} kg of inertia against the calibration trips' {:.0} ± {:.0} kg (a payload of {:+.0} kg; a wind, tyres or a wet road do not move it){also}",
+            p.trip_kg - p.calibration_kg,
+            p.calibration_kg,
+            p.band_kg,
+            p.added_kg
+        );
+        verdict = Named { verdict: Verdict::Effect(EffectKind::Mass), effects: eff.iter().map(|(k, _)| *k).collect(), reason, ties: Vec::new() };
+        verdict_params = params;
+        chosen = eff;
     }
     let gap_after_pct = gap_pct(m_sum, corrected.iter().sum());
     // Where: step residuals before and with the chosen effect (all-data fit),

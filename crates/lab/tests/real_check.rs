@@ -25,5 +25,19 @@ fn the_diagnosis_on_real_trips_it_was_not_calibrated_on() {
     assert!(none.identified >= 2, "effect-free trips read `none`: {} of 4", none.identified);
     let added = tally(cases.iter().filter(|c| c.kind == "added"));
     assert_eq!(added.n, 24);
-    assert!(added.identified >= 7, "added effects named with their size: {} of 24", added.identified);
+    assert!(added.identified >= 9, "added effects named with their size: {} of 24", added.identified);
+    // The payloads the torque shows (`inertia`) are read from it.
+    let mass = cases.iter().filter(|c| c.kind == "added" && c.truth == "mass" && c.identified()).count();
+    assert!(mass >= 2, "payloads named from the torque: {mass} of 4");
+}
+
+/// Effects added to the battery power alone (the torque as logged): a road
+/// effect shows behind the shaft, fitted there by its road pattern.
+#[test]
+fn effects_added_to_the_battery_alone_are_named_behind_the_shaft() {
+    let cases = real_check::run(&real_check::default_dir(), real_check::Torque::Unchanged).unwrap();
+    let added = tally(cases.iter().filter(|c| c.kind == "added"));
+    assert!(added.identified >= 14, "added effects named with their size: {} of 24", added.identified);
+    let none = tally(cases.iter().filter(|c| c.kind == "none"));
+    assert!(none.identified >= 2, "effect-free trips read `none`: {} of 4", none.identified);
 }
