@@ -8,9 +8,9 @@
 //! the acceleration is the inertial mass over that efficiency. A wind,
 //! tyres or a wet road act in the speed bands, not in it, so it carries
 //! from trip to trip where the road side's energy does not: between the
-//! four shared i3 summer trips its standard deviation is 2.8 % (1,461–
-//! 1,562 kg with the grade from the elevation log), while a 250 kg payload
-//! moves it by 17 %. A payload is read from it directly (`diagnose_with`),
+//! four shared i3 summer trips its standard deviation is 2.8 % (1,507–
+//! 1,612 kg, the grade from the elevation log; the winter trips 1,545–
+//! 1,593), while a 250 kg payload moves it by 17 %. A payload is read from it directly (`diagnose_with`),
 //! before any energy fit. The thesis fits no mass (its masses are the test
 //! weights of Appendix A); the regression is ours.
 
