@@ -8,9 +8,9 @@
 //! the acceleration is the inertial mass over that efficiency. A wind,
 //! tyres or a wet road act in the speed bands, not in it, so it carries
 //! from trip to trip where the road side's energy does not: between the
-//! four shared i3 summer trips its standard deviation is 2.8 % (1,507–
-//! 1,612 kg, the grade from the elevation log; the winter trips 1,545–
-//! 1,593), while a 250 kg payload moves it by 17 %. A payload is read from it directly (`diagnose_with`),
+//! four shared i3 summer trips its standard deviation is 2.7 % (1,544–
+//! 1,647 kg, the grade from the elevation log; the winter trips 1,568–
+//! 1,620), while a 250 kg payload moves it by 17 %. A payload is read from it directly (`diagnose_with`),
 //! before any energy fit. The thesis fits no mass (its masses are the test
 //! weights of Appendix A); the regression is ours.
 
@@ -24,8 +24,8 @@ pub const MIN_SPEED_MPS: f64 = 3.0;
 /// Traction only: a torque above this (braking shares the force with the
 /// friction brakes, which the torque does not show), N·m.
 pub const MIN_TORQUE_NM: f64 = 5.0;
-/// Speed and torque are averaged over this before the acceleration is
-/// taken (a 10 Hz speed differentiated as it is is mostly its quantisation), s.
+/// Speed and torque are averaged over this, and the acceleration taken
+/// across it (a 10 Hz speed differentiated as it is is mostly its noise), s.
 pub const SMOOTH_S: f64 = 1.0;
 /// The road load's speed bands, m/s: [3, 6), [6, 9), … and the last open.
 pub const BAND_MPS: f64 = 3.0;
@@ -81,12 +81,15 @@ pub fn coefficient_kg(trip: &MeasuredTrip, v: &Vehicle) -> Option<f64> {
         if s < MIN_SPEED_MPS || f < MIN_TORQUE_NM {
             continue;
         }
-        let dt = t[i + 1] - t[i - 1];
-        if dt <= 0.0 {
+        // The acceleration over the same span, so that a speed sensor's
+        // noise (which would bias the coefficient low) is averaged out.
+        let (a, b) = (t.partition_point(|x| *x < t[i] - SMOOTH_S / 2.0), t.partition_point(|x| *x <= t[i] + SMOOTH_S / 2.0) - 1);
+        let dt = t[b] - t[a];
+        if dt < SMOOTH_S / 2.0 {
             continue;
         }
         let mut row = vec![0.0; 2 + BANDS];
-        row[0] = (speed[i + 1] - speed[i - 1]) / dt;
+        row[0] = (speed[b] - speed[a]) / dt;
         let gr = grade[i] / 100.0;
         row[1] = g * gr / (1.0 + gr * gr).sqrt();
         row[2 + (((s - MIN_SPEED_MPS) / BAND_MPS) as usize).min(BANDS - 1)] = 1.0;

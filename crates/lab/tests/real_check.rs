@@ -25,10 +25,10 @@ fn the_diagnosis_on_real_trips_it_was_not_calibrated_on() {
     assert!(none.identified >= 2, "effect-free trips read `none`: {} of 4", none.identified);
     let added = tally(cases.iter().filter(|c| c.kind == "added"));
     assert_eq!(added.n, 24);
-    assert!(added.identified >= 9, "added effects named with their size: {} of 24", added.identified);
+    assert!(added.identified >= 10, "added effects named with their size: {} of 24", added.identified);
     // The payloads the torque shows (`inertia`) are read from it.
     let mass = cases.iter().filter(|c| c.kind == "added" && c.truth == "mass" && c.identified()).count();
-    assert!(mass >= 2, "payloads named from the torque: {mass} of 4");
+    assert!(mass >= 3, "payloads named from the torque: {mass} of 4");
 }
 
 /// Effects added to the battery power alone (the torque as logged): a road
