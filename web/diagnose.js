@@ -397,7 +397,8 @@ export class DiagnosisView {
     const p = $('#diag-answer');
     const d = this.result?.diagnosis;
     const text = d?.headline ? D.headline(d.headline) : '';
-    p.textContent = text;
+    // Each "± 0.1 kW" kept on one line (the text itself is unchanged).
+    p.replaceChildren(...text.split(/(± [\d.,]+ ?[^\s;,)]*)/).map((part, i) => (i % 2 ? el('span', { class: 'nobr', text: part }) : part)));
     p.hidden = !text || !this.d.shown?.();
     p.classList.toggle('ok', d?.verdict === 'none');
     p.classList.toggle('unexplained', d?.verdict === 'unexplained');
