@@ -43,9 +43,9 @@ pub struct Adjusted {
     pub inertia_kg: Vec<f64>,
 }
 
-/// The between-trip noise band of each side of the motor shaft, ±%: twice
-/// the root mean square of the gap of each calibration trip held out from a
-/// split calibrated on the others.
+/// The between-trip noise band of each side of the motor shaft, ±%: the
+/// root mean square of the gap of each calibration trip held out from a
+/// split calibrated on the others, times Student's t (95 %).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SideBands {

@@ -40,12 +40,6 @@ pub const MIN_SAMPLES: usize = 300;
 pub const FEW_TRIPS_SHARE: f64 = 0.08;
 pub const MIN_TRIPS: usize = 3;
 
-/// Student's t, 97.5 % quantile, for `df` degrees of freedom.
-fn t975(df: usize) -> f64 {
-    const T: [f64; 10] = [12.71, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
-    T.get(df.wrapping_sub(1)).copied().unwrap_or(1.96 + 2.4 / df.max(1) as f64)
-}
-
 /// Centred moving average over about `span_s`.
 fn smooth(t: &[f64], x: &[f64], span_s: f64) -> Vec<f64> {
     let (mut lo, mut hi, mut sum) = (0usize, 0usize, 0.0);
@@ -141,7 +135,7 @@ pub fn payload(trip: &MeasuredTrip, v: &Vehicle, calibration_kg: &[f64]) -> Opti
     let mean = calibration_kg.iter().sum::<f64>() / n as f64;
     let band_kg = if n >= MIN_TRIPS {
         let sd = (calibration_kg.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-        t975(n - 1) * sd * (1.0 + 1.0 / n as f64).sqrt()
+        crate::student_t975(n - 1) * sd * (1.0 + 1.0 / n as f64).sqrt()
     } else {
         FEW_TRIPS_SHARE * mean
     };

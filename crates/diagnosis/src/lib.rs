@@ -121,6 +121,13 @@ pub fn trip_band_pct(block_band_pct: f64, n_windows: usize) -> f64 {
     (block_band_pct * (BAND_BLOCK_WINDOWS as f64 / n_windows.max(1) as f64).sqrt()).clamp(NOISE_GAP_PCT, BAND_MAX_PCT)
 }
 
+/// Student's t, 97.5 % quantile, for `df` degrees of freedom: a 95 %
+/// interval for one more trip from the spread of a few.
+pub fn student_t975(df: usize) -> f64 {
+    const T: [f64; 10] = [12.71, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
+    T.get(df.wrapping_sub(1)).copied().unwrap_or(1.96 + 2.4 / df.max(1) as f64)
+}
+
 fn gap_pct(measured: f64, simulated: f64) -> f64 {
     if measured.abs() > 0.0 {
         100.0 * (measured - simulated) / measured.abs()

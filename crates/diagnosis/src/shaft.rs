@@ -278,8 +278,9 @@ pub fn calibrate(trip: &MeasuredTrip, data: &TripData, base: &Adjusted) -> Optio
 /// Leave-one-trip-out on a calibration of at least three trips joined
 /// (`MeasuredTrip::parts`): the split calibrated on all trips but one
 /// (`calibrate`), and the gap of the one left out on each side. Their root
-/// mean square, twice, is how far a trip of this car strays from what the
-/// others teach on that side — wind and road wetness on the road side,
+/// mean square times Student's t (a 95 % interval for one more trip from
+/// so few) is how far a trip of this car strays from what the others teach
+/// on that side — wind and road wetness on the road side,
 /// loads and losses behind the shaft — which a trip's own blocks cannot
 /// show (the 5-minute blocks of one trip share its weather). None with
 /// fewer trips or without a torque.
@@ -301,7 +302,7 @@ pub fn between_trip_bands(trip: &MeasuredTrip, v: &Vehicle) -> Option<super::Sid
         road.push(gap(&road_data));
         pt.push(gap(&on_shaft));
     }
-    let band = |g: &[f64]| (2.0 * (g.iter().map(|x| x * x).sum::<f64>() / g.len() as f64).sqrt()).clamp(super::NOISE_GAP_PCT, MAX_SIDE_BAND_PCT);
+    let band = |g: &[f64]| (super::student_t975(g.len() - 1) * (g.iter().map(|x| x * x).sum::<f64>() / g.len() as f64).sqrt()).clamp(super::NOISE_GAP_PCT, MAX_SIDE_BAND_PCT);
     Some(super::SideBands { road_pct: band(&road), powertrain_pct: band(&pt), trips: parts.len() })
 }
 

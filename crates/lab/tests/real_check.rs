@@ -22,7 +22,7 @@ fn the_diagnosis_on_real_trips_it_was_not_calibrated_on() {
     assert!(median <= 15.0, "median HVAC size error {median:.1} %");
     let none = tally(cases.iter().filter(|c| c.kind == "none"));
     assert_eq!(none.n, 4);
-    assert!(none.identified >= 2, "effect-free trips read `none`: {} of 4", none.identified);
+    assert!(none.identified >= 3, "effect-free trips read `none`: {} of 4", none.identified);
     let added = tally(cases.iter().filter(|c| c.kind == "added"));
     assert_eq!(added.n, 24);
     assert!(added.identified >= 10, "added effects named with their size: {} of 24", added.identified);
@@ -39,5 +39,5 @@ fn effects_added_to_the_battery_alone_are_named_behind_the_shaft() {
     let added = tally(cases.iter().filter(|c| c.kind == "added"));
     assert!(added.identified >= 14, "added effects named with their size: {} of 24", added.identified);
     let none = tally(cases.iter().filter(|c| c.kind == "none"));
-    assert!(none.identified >= 2, "effect-free trips read `none`: {} of 4", none.identified);
+    assert!(none.identified >= 3, "effect-free trips read `none`: {} of 4", none.identified);
 }
