@@ -21,6 +21,16 @@ function extent(arrays, zero) {
 }
 
 /**
+ * `v` to one decimal, written as `v.toFixed(1)` writes it (rounded as
+ * `v × 10` is: a tie may round the other way). A path has up to 10 × 1500
+ * points, and this is several times faster than toFixed.
+ */
+function tenth(v) {
+  const n = Math.round(v * 10);
+  return n >= 0 && n < 1e9 ? `${(n / 10) | 0}.${n % 10}` : v.toFixed(1);
+}
+
+/**
  * Line chart: `{title, xLabel, yLabel, lines: [{name, color, x: [], y: [], step?}], zero?, yTicks?}`.
  * `yTicks` (optional): [{value, label}] for categorical axes (gear, mode).
  */
@@ -58,7 +68,7 @@ export function lineChart({ title, xLabel, yLabel, lines, zero = false, yTicks, 
     let d = '';
     for (let i = 0; i < l.x.length; i++) {
       if (!Number.isFinite(l.y[i])) continue;
-      const X = sx(l.x[i]).toFixed(1), Y = sy(l.y[i]).toFixed(1);
+      const X = tenth(sx(l.x[i])), Y = tenth(sy(l.y[i]));
       if (l.step && i > 0 && d) d += `H${X}V${Y}`;
       else d += (d ? 'L' : 'M') + X + ',' + Y;
     }
@@ -111,12 +121,18 @@ export function stackedBars({ title, bars, colors, unit, digits = 0, width = 900
 }
 
 /**
- * Appends to `box` the chart `make(width)` draws, at the width it gets there
- * (an empty figure measured first; 640 px when `box` is not shown).
+ * Draws charts at the width each gets where it is shown: `items` is
+ * `[[box, make]]`, `make(width)` the chart appended to `box`. Every chart's
+ * empty figure is placed first and all are measured together, so one redraw
+ * costs one layout, not one per chart (each of which would lay out the
+ * charts already drawn); 640 px where a box is not shown.
  */
-export function fitted(box, make) {
-  const probe = el('figure', { class: 'chart-box' });
-  box.append(probe);
-  const w = probe.getBoundingClientRect().width;
-  probe.replaceWith(make(w > 0 ? Math.floor(w) : 640));
+export function fitted(items) {
+  const probes = items.map(([box]) => {
+    const probe = el('figure', { class: 'chart-box' });
+    box.append(probe);
+    return probe;
+  });
+  const widths = probes.map((p) => p.getBoundingClientRect().width);
+  items.forEach(([, make], i) => probes[i].replaceWith(make(widths[i] > 0 ? Math.floor(widths[i]) : 640)));
 }

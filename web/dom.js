@@ -39,7 +39,7 @@ export function svg(tag, attrs, ...children) {
 }
 
 export function clear(node) {
-  while (node.firstChild) node.firstChild.remove();
+  node.replaceChildren();
   return node;
 }
 

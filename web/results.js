@@ -206,21 +206,24 @@ export function renderResults() {
       warn.append(el('p', { class: 'warning' }, el('strong', { text: names[i] }), T.warning(w, u)));
     }
   });
-  // breakdown
-  fitted(bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width }));
-  // plots
-  const lines = (key, f = (v) => v) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: res.series.distance_m.map((d) => d * u.dist.f), y: Array.from(res.series[key], f) }));
+  // breakdown and plots, measured together (chart.js `fitted`)
+  const charts = [[bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width })]];
+  const plot = (make) => charts.push([plots, make]);
+  // The distance axis once per route, shared by every plot.
+  const xs = result.results.map((res) => res.series.distance_m.map((d) => d * u.dist.f));
+  const lines = (key, f = (v) => v) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: xs[i], y: Array.from(res.series[key], f) }));
   const xLabel = T.xDistance(u);
-  fitted(plots, (width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true, width }));
-  fitted(plots, (width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f), width }));
-  fitted(plots, (width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
-  if (spec.powertrain !== 'conventional') fitted(plots, (width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
+  plot((width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true, width }));
+  plot((width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f), width }));
+  plot((width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
+  if (spec.powertrain !== 'conventional') plot((width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
   if (spec.transmission) {
     const n = spec.transmission.gear_ratios.length;
-    fitted(plots, (width) => lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })), width }));
+    plot((width) => lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })), width }));
   }
   if (spec.powertrain === 'phev') {
-    fitted(plots, (width) => lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
+    plot((width) => lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
       yTicks: Object.entries(HYBRID_MODE).map(([name, value]) => ({ value, label: MODE_WORDS.tick[name] })), width }));
   }
+  fitted(charts);
 }
