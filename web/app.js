@@ -20,7 +20,7 @@ import { specFor, renderVehicle, fillPresets, wireVehicle } from './vehicle-form
 import { renderRoutes, fillBundled, wireRoutes, editor } from './routes-panel.js';
 import { wireMap } from './map.js';
 import { evaluate, rerank, renderResults, renderAnswer, wireResults, renderPrices } from './results.js';
-import { initLink, persist, persistSoon, copyLink, applyComparison, openFragment } from './link.js';
+import { initLink, persist, persistSoon, persistAfterPaint, copyLink, applyComparison, openFragment } from './link.js';
 import { enterEvent, exitEvent, inEvent, wireEvent } from './event-mode.js';
 
 // Test hook: with `?selftest` in the address the page offers a way to make
@@ -47,12 +47,12 @@ const diagView = new DiagnosisView({
   shown: () => state.view === 'diagnose',
 });
 
-/** After any change of the routes, the vehicle or its options: evaluate, show, keep. */
+/** After any change of the routes, the vehicle or its options: evaluate, show, keep (after the frame that shows it). */
 function recompute() {
   diagView.vehicleChanged();
   evaluate();
   renderResults();
-  persist();
+  persistAfterPaint();
 }
 
 function setView(view, save = true) {

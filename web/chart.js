@@ -30,6 +30,83 @@ function tenth(v) {
   return n >= 0 && n < 1e9 ? `${(n / 10) | 0}.${n % 10}` : v.toFixed(1);
 }
 
+/** How far, px, a point left out of a line may lie from the line drawn (half the precision it is written at). */
+const EPS = 0.05;
+
+/**
+ * The path of line `l` (`sx`, `sy`: data to chart coordinates, px), without
+ * the points the drawing does not need: on a line, a point within EPS of
+ * the straight segment drawn past it (a stretch of constant speed, grade or
+ * power); on a step line, a point at the level of the one before it. The
+ * drawing is the same to about a tenth of a pixel, the precision the
+ * coordinates are written at, with fewer points to write, parse and paint.
+ * Points whose y is not finite are skipped (the line joins across them).
+ */
+function linePath(l, sx, sy) {
+  const n = l.x.length;
+  const X = new Float64Array(n), Y = new Float64Array(n);
+  let m = 0;
+  for (let i = 0; i < n; i++) {
+    if (!Number.isFinite(l.y[i])) continue;
+    X[m] = sx(l.x[i]); Y[m] = sy(l.y[i]); m++;
+  }
+  if (!m) return '';
+  const keep = l.step ? levels(Y, m) : sleeve(X, Y, m);
+  let d = 'M' + tenth(X[0]) + ',' + tenth(Y[0]);
+  for (let j = 1; j < keep.length; j++) {
+    const i = keep[j];
+    d += l.step ? 'H' + tenth(X[i]) + 'V' + tenth(Y[i]) : 'L' + tenth(X[i]) + ',' + tenth(Y[i]);
+  }
+  return d;
+}
+
+/** The points of a step line that change its level, with the first and the last. */
+function levels(Y, m) {
+  const keep = [0];
+  for (let i = 1; i < m; i++) if (Y[i] !== Y[i - 1] || i === m - 1) keep.push(i);
+  return keep;
+}
+
+/**
+ * The points of a line to draw (sleeve fitting, one pass): from the last
+ * point kept, the run goes on while every point since lies within EPS of
+ * the segment to the newest one, which holds while the newest point's
+ * direction stays in each earlier point's cone (the directions within
+ * asin(EPS / distance) of it) and no point lies farther out than it.
+ */
+function sleeve(X, Y, m) {
+  const keep = [0];
+  let k = 0, open = false, ref = 0, lo = 0, hi = 0, far = 0;
+  for (let i = 1; i < m; i++) {
+    const dx = X[i] - X[k], dy = Y[i] - Y[k];
+    const dist = Math.hypot(dx, dy);
+    if (!open) {
+      if (dist > EPS) {
+        const w = Math.asin(EPS / dist);
+        open = true; ref = Math.atan2(dy, dx); lo = -w; hi = w; far = dist;
+      }
+      continue;
+    }
+    let a = Math.atan2(dy, dx) - ref;
+    if (a > Math.PI) a -= 2 * Math.PI;
+    else if (a <= -Math.PI) a += 2 * Math.PI;
+    if (a >= lo && a <= hi && dist >= far) {
+      const w = Math.asin(EPS / dist);
+      if (a - w > lo) lo = a - w;
+      if (a + w < hi) hi = a + w;
+      far = dist;
+      continue;
+    }
+    // Point i leaves the run: the one before ends it and starts the next.
+    k = i - 1;
+    keep.push(k);
+    open = false;
+    i--;
+  }
+  if (keep[keep.length - 1] !== m - 1) keep.push(m - 1);
+  return keep;
+}
+
 /**
  * Line chart: `{title, xLabel, yLabel, lines: [{name, color, x: [], y: [], step?}], zero?, yTicks?}`.
  * `yTicks` (optional): [{value, label}] for categorical axes (gear, mode).
@@ -65,14 +142,7 @@ export function lineChart({ title, xLabel, yLabel, lines, zero = false, yTicks, 
   root.append(svg('text', { x: W - R, y: H - 4, class: 'axis-label', 'text-anchor': 'end', text: xLabel }));
   root.append(svg('text', { x: 4, y: 12, class: 'axis-label', text: yLabel }));
   for (const l of lines) {
-    let d = '';
-    for (let i = 0; i < l.x.length; i++) {
-      if (!Number.isFinite(l.y[i])) continue;
-      const X = tenth(sx(l.x[i])), Y = tenth(sy(l.y[i]));
-      if (l.step && i > 0 && d) d += `H${X}V${Y}`;
-      else d += (d ? 'L' : 'M') + X + ',' + Y;
-    }
-    root.append(svg('path', { d, fill: 'none', stroke: l.color, 'stroke-width': 1.8, class: 'series' }, svg('title', { text: l.name })));
+    root.append(svg('path', { d: linePath(l, sx, sy), fill: 'none', stroke: l.color, 'stroke-width': 1.8, class: 'series' }, svg('title', { text: l.name })));
   }
   const fig = el('figure', { class: 'chart-box' }, el('figcaption', { text: title }), root);
   if (lines.length > 1) fig.append(legend(lines));
@@ -120,19 +190,74 @@ export function stackedBars({ title, bars, colors, unit, digits = 0, width = 900
     legend([...used].map(([k, name]) => ({ name, color: colors[k] || '#888' }))));
 }
 
+// The width each chart slot (a box's n-th chart) had at the last layout,
+// kept by a ResizeObserver: a redraw reads it instead of forcing a layout.
+// box -> {widths: [px by slot], shown: [the figures drawn last]}
+const slots = new WeakMap();
+// figure -> {box, slot, make, width (drawn at), innerWidth (the window's then)}
+const drawn = new WeakMap();
+const watcher = typeof ResizeObserver === 'undefined' ? null : new ResizeObserver((entries) => {
+  const off = [];
+  for (const e of entries) {
+    const c = drawn.get(e.target);
+    if (!c || !e.target.isConnected) continue;
+    const w = Math.floor(e.borderBoxSize?.[0]?.inlineSize ?? e.contentRect.width);
+    if (!(w > 0)) continue; // not shown (the other view): its last width stays
+    slots.get(c.box).widths[c.slot] = w;
+    // A window resize is the page's to redraw (app.js, once it settles).
+    if (w !== c.width && c.innerWidth === window.innerWidth) off.push(e.target);
+  }
+  // A chart drawn at another width than it got (the guess was off: the layout
+  // changed with the redraw) is drawn again at its width, in the next frame.
+  if (off.length) requestAnimationFrame(() => { for (const f of off) if (f.isConnected) redraw(f); });
+});
+
+function place(box, slot, make, width) {
+  const fig = make(width);
+  drawn.set(fig, { box, slot, make, width, innerWidth: window.innerWidth });
+  slots.get(box).shown.push(fig);
+  watcher?.observe(fig);
+  return fig;
+}
+
+function redraw(fig) {
+  const c = drawn.get(fig);
+  const s = slots.get(c.box);
+  const w = s.widths[c.slot];
+  if (!(w > 0) || w === c.width) return;
+  s.shown = s.shown.filter((f) => f !== fig);
+  watcher?.unobserve(fig);
+  fig.replaceWith(place(c.box, c.slot, c.make, w));
+}
+
 /**
  * Draws charts at the width each gets where it is shown: `items` is
- * `[[box, make]]`, `make(width)` the chart appended to `box`. Every chart's
- * empty figure is placed first and all are measured together, so one redraw
- * costs one layout, not one per chart (each of which would lay out the
- * charts already drawn); 640 px where a box is not shown.
+ * `[[box, make]]`, `make(width)` the chart appended to `box`. The width is
+ * the one the same slot (the box's n-th chart) had at the last layout, so a
+ * redraw forces no layout; a chart whose slot changed width with the redraw
+ * is drawn again in the next frame. The first time (or without
+ * ResizeObserver) every chart's empty figure is placed and all are measured
+ * together: one layout, not one per chart; 640 px where a box is not shown.
  */
 export function fitted(items) {
-  const probes = items.map(([box]) => {
-    const probe = el('figure', { class: 'chart-box' });
-    box.append(probe);
-    return probe;
-  });
-  const widths = probes.map((p) => p.getBoundingClientRect().width);
-  items.forEach(([, make], i) => probes[i].replaceWith(make(widths[i] > 0 ? Math.floor(widths[i]) : 640)));
+  const boxes = [...new Set(items.map(([box]) => box))];
+  for (const box of boxes) {
+    const s = slots.get(box);
+    if (s) { for (const f of s.shown) watcher?.unobserve(f); s.shown = []; }
+    else slots.set(box, { widths: [], shown: [] });
+  }
+  const at = new Map(boxes.map((b) => [b, 0]));
+  const slotOf = items.map(([box]) => { const n = at.get(box); at.set(box, n + 1); return n; });
+  const known = (box, slot) => {
+    const w = slots.get(box).widths;
+    return w[slot] > 0 ? w[slot] : w.findLast((x) => x > 0);
+  };
+  let widths = items.map(([box], i) => (watcher ? known(box, slotOf[i]) : undefined));
+  if (widths.some((w) => !(w > 0))) {
+    const probes = items.map(([box]) => box.appendChild(el('figure', { class: 'chart-box' })));
+    widths = probes.map((p) => Math.floor(p.getBoundingClientRect().width));
+    probes.forEach((p) => p.remove());
+    items.forEach(([box], i) => { if (widths[i] > 0) slots.get(box).widths[slotOf[i]] = widths[i]; });
+  }
+  items.forEach(([box, make], i) => box.append(place(box, slotOf[i], make, widths[i] > 0 ? widths[i] : 640)));
 }

@@ -26,6 +26,8 @@ function stored(diag = 'full') {
 let shareSeq = 0;
 let persistTimer = null;
 export function persistSoon() { clearTimeout(persistTimer); persistTimer = setTimeout(persist, 150); }
+/** persist() once the next frame is painted: what a change shows comes first, its link and saved copy a frame later. */
+export function persistAfterPaint() { clearTimeout(persistTimer); requestAnimationFrame(() => { clearTimeout(persistTimer); persistTimer = setTimeout(persist, 0); }); }
 
 /** Encodes the state into the share field and localStorage; simplifies long uploads to fit 16 KB. */
 export async function persist() {

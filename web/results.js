@@ -187,6 +187,13 @@ export function breakdownBars(results, names) {
   });
 }
 
+/** `a` (a series channel) times `f`, as a new array (a plain loop: Array.from with a map function is about 15× slower). */
+function scaled(a, f) {
+  const out = new Float64Array(a.length);
+  for (let i = 0; i < a.length; i++) out[i] = a[i] * f;
+  return out;
+}
+
 export function renderResults() {
   renderRanking();
   const { result, spec } = derived;
@@ -210,11 +217,11 @@ export function renderResults() {
   const charts = [[bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width })]];
   const plot = (make) => charts.push([plots, make]);
   // The distance axis once per route, shared by every plot.
-  const xs = result.results.map((res) => res.series.distance_m.map((d) => d * u.dist.f));
-  const lines = (key, f = (v) => v) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: xs[i], y: Array.from(res.series[key], f) }));
+  const xs = result.results.map((res) => scaled(res.series.distance_m, u.dist.f));
+  const lines = (key, f = 1) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: xs[i], y: scaled(res.series[key], f) }));
   const xLabel = T.xDistance(u);
-  plot((width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true, width }));
-  plot((width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f), width }));
+  plot((width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', u.speed.f), zero: true, width }));
+  plot((width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', u.distShort.f), width }));
   plot((width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
   if (spec.powertrain !== 'conventional') plot((width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
   if (spec.transmission) {
