@@ -47,11 +47,15 @@ const diagView = new DiagnosisView({
   shown: () => state.view === 'diagnose',
 });
 
-/** After any change of the routes, the vehicle or its options: evaluate, show, keep (after the frame that shows it). */
+/**
+ * After any change of the routes, the vehicle or its options: evaluate and
+ * show the ranking; the charts, the link and the saved copy follow once the
+ * frame that shows it is painted.
+ */
 function recompute() {
   diagView.vehicleChanged();
   evaluate();
-  renderResults();
+  renderResults({ later: true });
   persistAfterPaint();
 }
 

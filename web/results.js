@@ -194,14 +194,24 @@ function scaled(a, f) {
   return out;
 }
 
-export function renderResults() {
+/** Which drawing of the charts is the latest asked for (a deferred one that is not is dropped). */
+let chartsAsked = 0;
+
+/**
+ * Shows the last result: the ranking, the answer and the warnings at once;
+ * the breakdown and the plots, below them and most of a redraw's time, at
+ * once too, or with `later` once the frame that shows the ranking has been
+ * painted (the charts shown until then stay, and are replaced whole).
+ */
+export function renderResults({ later = false } = {}) {
   renderRanking();
-  const { result, spec } = derived;
+  const { result } = derived;
   const u = UNITS[state.units];
   const warn = clear($('#warnings'));
-  const bd = clear($('#breakdown'));
-  const plots = clear($('#plots'));
+  const ask = ++chartsAsked;
   if (!result) {
+    const bd = clear($('#breakdown'));
+    clear($('#plots'));
     if (!state.routes.length) bd.append(el('p', { class: 'muted', text: T.addRoutes }));
     return;
   }
@@ -213,6 +223,17 @@ export function renderResults() {
       warn.append(el('p', { class: 'warning' }, el('strong', { text: names[i] }), T.warning(w, u)));
     }
   });
+  if (later) requestAnimationFrame(() => setTimeout(() => { if (ask === chartsAsked && derived.result) renderCharts(); }, 0));
+  else renderCharts();
+}
+
+/** The breakdown and the plots of the last result. */
+function renderCharts() {
+  const { result, spec } = derived;
+  const u = UNITS[state.units];
+  const bd = clear($('#breakdown'));
+  const plots = clear($('#plots'));
+  const names = state.routes.map((r) => r.name);
   // breakdown and plots, measured together (chart.js `fitted`)
   const charts = [[bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width })]];
   const plot = (make) => charts.push([plots, make]);

@@ -259,6 +259,7 @@ async function interactive(browser, url, frag, drawnNodes) {
   // handler's synchronous work); `frame` at the next animation frame + task.
   const timed = ([kind, reps, warm, settleMs]) => (async () => {
     const tbody = document.querySelector('[data-testid=ranking]');
+    const plots = document.querySelector('#plots');
     const slider = document.querySelector('[data-testid=weight-slider]');
     const sel = document.querySelector('[data-testid=vehicle-select]');
     const errBox = document.querySelector('#error');
@@ -272,22 +273,35 @@ async function interactive(browser, url, frag, drawnNodes) {
     for (let r = 0; r < warm + reps; r++) {
       for (const s of steps) {
         await sleep(settleMs);
-        let tDom = null;
+        let tDom = null, tCharts = null, tChartsFrame = null;
         const mo = new MutationObserver(() => { if (tDom === null) tDom = performance.now(); });
         mo.observe(tbody, { childList: true });
+        // The plots redrawn (in the handler, or after the frame that shows the ranking), and the next frame after that.
+        const mc = new MutationObserver(() => {
+          if (tCharts !== null) return;
+          tCharts = performance.now();
+          requestAnimationFrame(() => setTimeout(() => { tChartsFrame = performance.now(); }, 0));
+        });
+        if (kind !== 'rerank') mc.observe(plots, { childList: true });
         const t0 = performance.now();
         s.act();
         await Promise.resolve();
         await nextFrame();
         const tFrame = performance.now();
         mo.disconnect();
+        if (kind !== 'rerank') {
+          for (let k = 0; tChartsFrame === null && k < 400; k++) await sleep(5);
+          mc.disconnect();
+          if (tChartsFrame === null) throw new Error(`${s.label}: the plots were not redrawn`);
+        }
         if (tDom === null) throw new Error(`${s.label}: the ranking did not change`);
         if (tbody.children.length !== 10) throw new Error(`${s.label}: ${tbody.children.length} ranking rows`);
         if (errBox.textContent.trim()) throw new Error(`${s.label}: ${errBox.textContent.trim()}`);
         if (r < warm) continue;
-        (out[s.label] ||= { dom: [], frame: [] });
+        (out[s.label] ||= { dom: [], frame: [], charts: [], chartsFrame: [] });
         out[s.label].dom.push(tDom - t0);
         out[s.label].frame.push(tFrame - t0);
+        if (kind !== 'rerank') { out[s.label].charts.push(tCharts - t0); out[s.label].chartsFrame.push(tChartsFrame - t0); }
       }
     }
     return out;
@@ -305,7 +319,9 @@ async function interactive(browser, url, frag, drawnNodes) {
     rerank_10_frame_ms: stats(rerankFrame),
     resimulate_10x2000_ms: { ...stats(vs['camaro-conv'].dom), change: 'camaro-bev -> camaro-conv' },
     resimulate_10x2000_frame_ms: { ...stats(vs['camaro-conv'].frame), change: 'camaro-bev -> camaro-conv' },
-    resimulate_10x2000_by_target_ms: Object.fromEntries(Object.entries(vs).map(([v, x]) => [v, { ...stats(x.dom), frame: stats(x.frame) }])),
+    resimulate_10x2000_charts_ms: { ...stats(vs['camaro-conv'].charts), change: 'camaro-bev -> camaro-conv' },
+    resimulate_10x2000_charts_frame_ms: { ...stats(vs['camaro-conv'].chartsFrame), change: 'camaro-bev -> camaro-conv' },
+    resimulate_10x2000_by_target_ms: Object.fromEntries(Object.entries(vs).map(([v, x]) => [v, { ...stats(x.dom), frame: stats(x.frame), charts: stats(x.charts), charts_frame: stats(x.chartsFrame) }])),
     routes_nodes: loaded.nodes,
   };
 }
@@ -345,7 +361,7 @@ try {
       ...first,
       ...inter,
       share_link_chars: b.frag.length + 1,
-      notes: 'first_ranking: navigation start (performance.timeOrigin) to the first ranking row with text in the DOM, a fresh browser context per repeat; rerank/resimulate: from dispatching the input/change event to the ranking <tbody> rebuilt (MutationObserver); *_frame_ms: to the next animation frame + task after it',
+      notes: 'first_ranking: navigation start (performance.timeOrigin) to the first ranking row with text in the DOM, a fresh browser context per repeat; rerank/resimulate: from dispatching the input/change event to the ranking <tbody> rebuilt (MutationObserver); resimulate_*_charts_ms: to the plots (#plots) redrawn; *_frame_ms: to the next animation frame + task after it',
     },
     sizes: sz,
     elapsed_s: Math.round((Date.now() - T_START) / 100) / 10,
@@ -382,6 +398,8 @@ function printTable(r) {
   for (const [v, s] of Object.entries(r.page.resimulate_10x2000_by_target_ms)) {
     row(`re-simulate 10x~2000 nodes -> ${v}`, s);
     row('  next frame after it', s.frame);
+    row('  plots redrawn', s.charts);
+    row('  next frame after them', s.charts_frame);
   }
   console.log('\nsizes (bytes)');
   console.log(`wasm ${r.sizes.wasm_bytes} raw, ${r.sizes.wasm_gzip9_bytes} gzip -9; page ${r.sizes.page_bytes} raw, ${r.sizes.page_gzip9_bytes} gzip -9 (${r.sizes.files.length} files, no route CSVs)`);
