@@ -129,7 +129,7 @@ def main():
         def med(k):
             v = page.get(k)
             return v.get("median_ms") if isinstance(v, dict) else None
-        for k, label, lim in [("first_ranking_ms", "page: first ranking visible after opening (cold cache)", 500), ("rerank_10_ms", "page: re-rank 10 routes on a slider move", 16), ("resimulate_10x2000_ms", "page: re-simulate 10 routes of ~2000 nodes after a vehicle change", 30)]:
+        for k, label, lim in [("first_ranking_ms", "page: first ranking visible after opening (cold cache)", 500), ("rerank_10_ms", "page: re-rank 10 routes on a slider move", 16), ("resimulate_10x2000_ms", "page: re-simulate 10 routes of ~2000 nodes after a vehicle change, to the new ranking (the plots a frame later)", 30)]:
             m = med(k)
             if m is not None:
                 rows.append((label, f"≤ {lim} ms", f"{m:.1f} ms", m <= lim))
@@ -284,9 +284,9 @@ def explain(label):
     if "FASTSim" in label:
         return "Follows the charge-balanced time above (the ecoroute side of this ratio is the whole balance divided by the UDDS's steps)."
     if "re-simulate" in label:
-        return ("From the change event to the rebuilt ranking, all synchronous. A CPU profile of the page (Chromium's sampling profiler over 5 vehicle changes of the 10 drawn routes of about 2000 nodes, 2026-12-23, idle time left out): the wasm module 4.6 % of the busy time and its JS glue 2 %; "
-                "the page's drawing the rest: `getBoundingClientRect` 17 % (chart.js `fitted` measures an empty figure before each of the 5-6 charts, and each measurement forces a layout of the charts already drawn), the browser's own style, layout and paint 34 %, `lineChart` 11 %, results.js 6 %, dom.js 5 %. "
-                "Measuring the charts' width once per redraw instead of once per chart is the next step; the model's share is already small. Under this run's load (above) the figure is stretched with everything else: the last unloaded run measured 43.9 ms.")
+        return ("From the change event to the rebuilt ranking: the handler evaluates and renders the answer, the ranking and the warnings; the breakdown and the plots follow once that frame is painted (`resimulate_10x2000_charts_ms`). "
+                "A CPU profile of the page (Chromium's sampling profiler, 6 rounds of the three vehicle changes of the 10 drawn routes of 2000 nodes, 2026-12-24): in the handler the module's `evaluate` about 45 %, the vehicle form rebuilt about 28 %, the ranking table about 21 %. "
+                "\"Re-simulating after a vehicle change\" below has the same-run comparison with the page before.")
     if "first ranking" in label:
         return "The load of this run (above): the last unloaded run measured 441 ms."
     if "ns per node" in label:
