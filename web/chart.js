@@ -259,5 +259,7 @@ export function fitted(items) {
     probes.forEach((p) => p.remove());
     items.forEach(([box], i) => { if (widths[i] > 0) slots.get(box).widths[slotOf[i]] = widths[i]; });
   }
-  items.forEach(([box, make], i) => box.append(place(box, slotOf[i], make, widths[i] > 0 ? widths[i] : 640)));
+  // Every chart built first, then each box's attached in one insertion.
+  const figs = items.map(([box, make], i) => place(box, slotOf[i], make, widths[i] > 0 ? widths[i] : 640));
+  for (const box of boxes) box.append(...figs.filter((_, i) => items[i][0] === box));
 }
