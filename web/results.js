@@ -187,14 +187,31 @@ export function breakdownBars(results, names) {
   });
 }
 
-export function renderResults() {
+/** `a` (a series channel) times `f`, as a new array (a plain loop: Array.from with a map function is about 15× slower). */
+function scaled(a, f) {
+  const out = new Float64Array(a.length);
+  for (let i = 0; i < a.length; i++) out[i] = a[i] * f;
+  return out;
+}
+
+/** Which drawing of the charts is the latest asked for (a deferred one that is not is dropped). */
+let chartsAsked = 0;
+
+/**
+ * Shows the last result: the ranking, the answer and the warnings at once;
+ * the breakdown and the plots, below them and most of a redraw's time, at
+ * once too, or with `later` once the frame that shows the ranking has been
+ * painted (the charts shown until then stay, and are replaced whole).
+ */
+export function renderResults({ later = false } = {}) {
   renderRanking();
-  const { result, spec } = derived;
+  const { result } = derived;
   const u = UNITS[state.units];
   const warn = clear($('#warnings'));
-  const bd = clear($('#breakdown'));
-  const plots = clear($('#plots'));
+  const ask = ++chartsAsked;
   if (!result) {
+    const bd = clear($('#breakdown'));
+    clear($('#plots'));
     if (!state.routes.length) bd.append(el('p', { class: 'muted', text: T.addRoutes }));
     return;
   }
@@ -206,21 +223,35 @@ export function renderResults() {
       warn.append(el('p', { class: 'warning' }, el('strong', { text: names[i] }), T.warning(w, u)));
     }
   });
-  // breakdown
-  fitted(bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width }));
-  // plots
-  const lines = (key, f = (v) => v) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: res.series.distance_m.map((d) => d * u.dist.f), y: Array.from(res.series[key], f) }));
+  if (later) requestAnimationFrame(() => setTimeout(() => { if (ask === chartsAsked && derived.result) renderCharts(); }, 0));
+  else renderCharts();
+}
+
+/** The breakdown and the plots of the last result. */
+function renderCharts() {
+  const { result, spec } = derived;
+  const u = UNITS[state.units];
+  const bd = clear($('#breakdown'));
+  const plots = clear($('#plots'));
+  const names = state.routes.map((r) => r.name);
+  // breakdown and plots, measured together (chart.js `fitted`)
+  const charts = [[bd, (width) => stackedBars({ title: T.breakdownTitle, unit: T.kwhUnit, digits: 2, colors: LOSS_COLORS, bars: breakdownBars(result.results, names), width })]];
+  const plot = (make) => charts.push([plots, make]);
+  // The distance axis once per route, shared by every plot.
+  const xs = result.results.map((res) => scaled(res.series.distance_m, u.dist.f));
+  const lines = (key, f = 1) => result.results.map((res, i) => ({ name: names[i], color: COLORS[i % COLORS.length], x: xs[i], y: scaled(res.series[key], f) }));
   const xLabel = T.xDistance(u);
-  fitted(plots, (width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', (v) => v * u.speed.f), zero: true, width }));
-  fitted(plots, (width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', (v) => v * u.distShort.f), width }));
-  fitted(plots, (width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
-  if (spec.powertrain !== 'conventional') fitted(plots, (width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
+  plot((width) => lineChart({ title: T.speedPlot(u), xLabel, yLabel: u.speed.name, lines: lines('speed_mps', u.speed.f), zero: true, width }));
+  plot((width) => lineChart({ title: T.elevationPlot(u), xLabel, yLabel: u.distShort.name, lines: lines('elevation_m', u.distShort.f), width }));
+  plot((width) => lineChart({ title: T.tractivePlot, xLabel, yLabel: T.kw, lines: lines('tractive_kw'), zero: true, width }));
+  if (spec.powertrain !== 'conventional') plot((width) => lineChart({ title: T.socPlot, xLabel, yLabel: T.percent, lines: lines('soc_pct'), width }));
   if (spec.transmission) {
     const n = spec.transmission.gear_ratios.length;
-    fitted(plots, (width) => lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })), width }));
+    plot((width) => lineChart({ title: T.gearPlot, xLabel, yLabel: T.gear, lines: lines('gear').map((l) => ({ ...l, step: true })), yTicks: Array.from({ length: n + 1 }, (_, g) => ({ value: g, label: String(g) })), width }));
   }
   if (spec.powertrain === 'phev') {
-    fitted(plots, (width) => lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
+    plot((width) => lineChart({ title: T.modePlot, xLabel, yLabel: T.mode, lines: lines('mode').map((l) => ({ ...l, step: true })),
       yTicks: Object.entries(HYBRID_MODE).map(([name, value]) => ({ value, label: MODE_WORDS.tick[name] })), width }));
   }
+  fitted(charts);
 }
