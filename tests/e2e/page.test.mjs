@@ -652,7 +652,8 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   assert.equal(await side('powertrain'), 'accessory_power');
   // the split's own calibration is shown with the calibration
   assert.match(await page.textContent('[data-testid=calibration-shaft]'), /motor_efficiency .* accessory_power/);
-  // the sides' candidates open; each lists only what acts on its side
+  // the sides' candidates open; each lists only what acts on its side (a
+  // road effect acts behind the shaft too, as road energy the torque missed)
   await split.locator('details.shaft-side summary').nth(0).click();
   await split.locator('details.shaft-side summary').nth(1).click();
   const listed = (k) => split.locator('details.shaft-side').nth(k).locator('[data-testid=candidates] tbody tr').evaluateAll((trs) => trs.map((tr) => tr.dataset.effect));
@@ -661,7 +662,7 @@ test('a log with the motor torque: the gap split at the shaft, the heater behind
   t.diagnostic(`road side: ${road.join(', ')}; powertrain side: ${behind.join(', ')}`);
   assert.ok(road.length >= 2 && !road.includes('accessory_power'), road.join(', '));
   assert.equal(behind[0], 'accessory_power');
-  assert.ok(!behind.some((e) => ['mass', 'headwind', 'rolling_resistance', 'aero_drag'].includes(e)), behind.join(', '));
+  assert.ok(!behind.includes('motor_efficiency'), `a calibration constant is not offered: ${behind.join(', ')}`);
   await shot(page, '17-diagnosis-shaft-split');
   const link = await shareUrl(page);
   t.diagnostic(`link with the torque: ${link.length} characters`);

@@ -194,8 +194,9 @@ fn side(obs: &dyn Observer, adj: &Adjusted, compared: &str) -> (ShaftSide, Selec
         verdict_reason: sel.reason.clone(),
         verdict_ties: sel.ties.clone(),
         noise_band_pct: sel.band_pct,
-        // Candidates that do not act on this side (a mass behind the shaft,
-        // an accessory load in front of it) are left out of its list.
+        // Candidates that do not act on this side (an accessory load in
+        // front of it; a road effect behind it that would take energy away,
+        // `OnMeasuredShaft::with_road`) are left out of its list.
         effects: reports.into_iter().zip(&sel.ranked).filter(|(_, c)| c.full_sim.iter().zip(&sel.baseline.full_sim).any(|(a, b)| (a - b).abs() > 1e-6)).map(|(r, _)| r).take(SIDE_EFFECTS_LISTED).collect(),
     };
     (s_side, sel)
