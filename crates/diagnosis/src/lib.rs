@@ -232,7 +232,7 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         split_effects = None;
         none_by_split = false;
         let reason = format!(
-            "the logged torque shows {:+.0} kg of inertia against the calibration trips' {:.0} ± {:.0} kg (a payload of {:+.0} kg; a wind, tyres or a wet road do not move it){also}",
+            "the logged torque shows {:+.0} kg of inertia against the calibration trips' {:.0} kg, beyond the ±{:.0} kg one more trip of theirs stays within (95 %): a payload of {:+.0} kg (a wind, tyres or a wet road do not move the inertia){also}",
             p.trip_kg - p.calibration_kg,
             p.calibration_kg,
             p.band_kg,
