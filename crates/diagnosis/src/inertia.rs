@@ -10,9 +10,10 @@
 //! from trip to trip where the road side's energy does not: between the
 //! four shared i3 summer trips its standard deviation is 2.7 % (1,544–
 //! 1,647 kg, the grade from the elevation log; the winter trips 1,568–
-//! 1,620), while a 250 kg payload moves it by 17 %. A payload is read from it directly (`diagnose_with`),
-//! before any energy fit. The thesis fits no mass (its masses are the test
-//! weights of Appendix A); the regression is ours.
+//! 1,620), while a 250 kg payload moves it by 17 %. A payload is read from
+//! it directly (`diagnose_with`), before any energy fit. The thesis fits no
+//! mass (its masses are the test weights of Appendix A); the regression is
+//! ours.
 
 use crate::io::measured::MeasuredTrip;
 use crate::trip::GRADE_WINDOW_M;

@@ -222,7 +222,7 @@ pub fn diagnose_with(adj: &Adjusted, trip: &MeasuredTrip, validate: Option<&Meas
         let mut also = String::new();
         if let Some(c) = split.as_ref().and_then(|(_, _, pt)| pt.chosen.map(|i| &pt.ranked[i])).filter(|c| c.params.iter().all(|q| q.effect != EffectKind::Mass)) {
             eff.extend(c.effects());
-            params.extend(c.params.iter().map(|q| ParamReport { name: q.effect.name().into(), magnitude: q.value, unit: q.effect.unit().into(), uncertainty: q.uncertainty, at_bound: q.at_bound }));
+            params.extend(c.params.iter().map(shaft::param_report));
             also = format!("; behind the shaft also {}", c.params.iter().map(|q| q.effect.name()).collect::<Vec<_>>().join(" + "));
         }
         let a = adj.with(&eff);

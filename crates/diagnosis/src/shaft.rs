@@ -313,7 +313,7 @@ pub const MIN_TRIPS_FOR_BANDS: usize = 3;
 /// on comparable days; it is capped, %.
 pub const MAX_SIDE_BAND_PCT: f64 = 40.0;
 
-fn param_report(p: &fit::Param) -> super::ParamReport {
+pub(crate) fn param_report(p: &fit::Param) -> super::ParamReport {
     super::ParamReport { name: p.effect.name().into(), magnitude: p.value, unit: p.effect.unit().into(), uncertainty: p.uncertainty, at_bound: p.at_bound }
 }
 
